@@ -16,6 +16,7 @@ typedef struct {
 static const command commands[] = {
     {"render", icg_render_command, "render one frame of a Radiance scene to OpenEXR"},
     {"cache", icg_cache_command, "inspect irradiance cache files: info, dump, verify"},
+    {"path", icg_path_command, "make a camera path from key views; check that it misses the walls"},
 };
 
 static void usage(FILE *fp)

@@ -141,6 +141,48 @@ static void trace_for_record(void *user, const float org[3], const float dir[3],
 }
 
 /* Radiance leaving hit towards -dir. */
+
+/* What light sampling needs of a plastic or metal surface. */
+typedef struct {
+    const float *ns, *ng, *wo;    /* shading normal, geometric normal, towards the viewer */
+    const float *diffuse, *spec_color;
+    float rspec, alpha2;
+    bool pure;                    /* mirror-smooth: no glossy lobe for light samples */
+} surface_brdf;
+
+/* Direct light from one light chosen by power, weighted by `weight`.
+ * Radiance's -ds: a large or near light is cut into k x k pieces, each
+ * sampled once (stratified), at every hit; in cache records this takes out
+ * the noise that near lights put into their hemisphere samples. */
+static void light_sample(const icg_integrator *in, icg_path *path, const float above[3], const surface_brdf *b,
+                         float weight, float out[3])
+{
+    float u0 = icg_rng_float(&path->rng);
+    int k = icg_scene_light_pieces(in->scene, above, u0, in->opt->source_subdivision);
+    float piece_weight = weight / (float)(k * k);
+    for (int piece = 0; piece < k * k; piece++) {
+        icg_light_sample ls;
+        float u1 = ((float)(piece % k) + icg_rng_float(&path->rng)) / (float)k;
+        float u2 = ((float)(piece / k) + icg_rng_float(&path->rng)) / (float)k;
+        if (!icg_scene_sample_light(in->scene, above, u0, u1, u2, &ls) || !(ls.pdf_solid_angle > 0))
+            continue;
+        float cos_i = dot3(ls.dir, b->ns);
+        if (cos_i <= 0 || dot3(ls.dir, b->ng) <= 0)
+            continue;
+        float f[3], tr[3];
+        float spec_f = !b->pure && b->rspec > 0 ? b->rspec * ward(b->wo, ls.dir, b->ns, b->alpha2) : 0;
+        for (int c = 0; c < 3; c++)
+            f[c] = b->diffuse[c] / PI_F + spec_f * b->spec_color[c];
+        float dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - in->offset;
+        if (icg_luminance_f(f) > 0 && dist > 0) {
+            shadow_transmittance(in, path, above, ls.dir, dist, tr);
+            float s = cos_i / ls.pdf_solid_angle * piece_weight;
+            for (int c = 0; c < 3; c++)
+                out[c] += ls.radiance[c] * f[c] * tr[c] * s;
+        }
+    }
+}
+
 static void shade(const icg_integrator *in, icg_path *path, const float dir[3], const icg_hit *hit,
                   int bounces, int spec_depth, bool count_emitters, float out[3])
 {
@@ -223,27 +265,9 @@ static void shade(const icg_integrator *in, icg_path *path, const float dir[3], 
         /* camera hits may take several light samples (--direct-samples), so
          * soft shadows are smooth where the cache makes the indirect smooth */
         int n = path->primary ? in->opt->direct_samples : 1;
-        float inv_n = 1.0f / (float)n;
-        for (int i = 0; i < n; i++) {
-            icg_light_sample ls;
-            float u0 = icg_rng_float(&path->rng), u1 = icg_rng_float(&path->rng), u2 = icg_rng_float(&path->rng);
-            if (!icg_scene_sample_light(in->scene, above, u0, u1, u2, &ls) || !(ls.pdf_solid_angle > 0))
-                continue;
-            float cos_i = dot3(ls.dir, ns);
-            if (cos_i <= 0 || dot3(ls.dir, ng) <= 0)
-                continue;
-            float f[3], tr[3];
-            float spec_f = !pure && rspec > 0 ? rspec * ward(wo, ls.dir, ns, alpha2) : 0;
-            for (int k = 0; k < 3; k++)
-                f[k] = diffuse[k] / PI_F + spec_f * spec_color[k];
-            float dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - in->offset;
-            if (icg_luminance_f(f) > 0 && dist > 0) {
-                shadow_transmittance(in, path, above, ls.dir, dist, tr);
-                float s = cos_i / ls.pdf_solid_angle * inv_n;
-                for (int k = 0; k < 3; k++)
-                    out[k] += ls.radiance[k] * f[k] * tr[k] * s;
-            }
-        }
+        surface_brdf brdf = {ns, ng, wo, diffuse, spec_color, rspec, alpha2, pure};
+        for (int i = 0; i < n; i++)
+            light_sample(in, path, above, &brdf, 1.0f / (float)n, out);
     }
     path->primary = false;
     if (has_diffuse) {

@@ -60,6 +60,8 @@ typedef struct {
     int max_reflections;        /* -lr: specular events along a path */
     int samples_per_pixel;      /* --spp: jittered (stratified when a square) */
     int direct_samples;         /* --direct-samples: light samples at camera hits (default 1) */
+    float source_subdivision;   /* -ds: lights cut into pieces below this size/distance, each
+                                   sampled once, at every hit (Radiance -ds; default 0.5; 0 = off) */
     int threads;                /* -n; 0 = every core */
     uint64_t frame;             /* seeds the per-pixel random streams */
     uint64_t seed;              /* --seed: another set of streams */
@@ -86,5 +88,28 @@ icg_status icg_render_frame(const icg_scene *scene, const icg_view *view, int wi
 
 /* `icgrid render ...`: returns the process exit status. */
 int icg_render_command(int argc, char **argv);
+
+
+/* ---- camera paths (path.c) ---- */
+
+typedef struct {
+    int frames;          /* --frames: frames in the path (>= 2), or 0 to use `speed` */
+    double speed;        /* --speed: distance between frames when frames is 0 */
+    double turn_weight;  /* --turn-weight: scene units one radian of turning counts as (default 0);
+                            a path whose key views all stand at one point turns at constant speed */
+} icg_path_options;
+
+/* A camera path through the key views: centripetal Catmull-Rom on positions,
+ * directions, ups and fields of view, at constant speed (travel plus
+ * weighted turning); frame 0 and the last frame are the first and last key.
+ * On success *frames (free it) holds *frame_count set-up views. */
+icg_status icg_path_make(const icg_view *keys, int key_count, const icg_path_options *opt,
+                         icg_view **frames, int *frame_count, icg_error *err);
+
+/* Every view of a view file, set up; *views is for the caller to free. */
+icg_status icg_view_file_all(const char *path, icg_view **views, int *count, icg_error *err);
+
+/* `icgrid path`: makes and checks camera paths. */
+int icg_path_command(int argc, char **argv);
 
 #endif

@@ -46,7 +46,8 @@ static const option_info options[] = {
     {"-av", "--ambient-value", 3, "R G B", "radiance added where the bounces run out (Radiance -av, default 0)"},
     {"-lr", "--max-reflections", 1, "N", "specular events along a path (Radiance -lr, default 8)"},
     {"--spp", "--samples", 1, "N", "jittered samples per pixel (stratified when a square; default 1)"},
-    {"--direct-samples", NULL, 1, "N", "light samples at each camera hit (default 1); smooths soft shadows like Radiance's -ds"},
+    {"--direct-samples", NULL, 1, "N", "light samples at each camera hit (default 1): smoother soft shadows"},
+    {"-ds", "--source-subdivision", 1, "F", "cut lights into pieces smaller than F times their distance, one shadow ray each, at every hit (Radiance -ds; default 0.5, as costly as Radiance's 0.2, which skips rays by -dc; 0 = one ray)"},
     {"--seed", NULL, 1, "S", "another set of random streams (default 0)"},
     {"-n", "--threads", 1, "N", "threads (default: every core); the image does not depend on it"},
     {"-o", "--output", 1, "FILE.exr", "output OpenEXR frame (half RGB)"},
@@ -196,6 +197,10 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
         if (!parse_int(v, 1, 4096, &iv))
             return bad_value(err, n, v, "a sample count from 1 to 4096");
         a->render.direct_samples = (int)iv;
+    } else if (!strcmp(n, "-ds")) {
+        if (!parse_real(v, &dv) || dv < 0 || dv > 1)
+            return bad_value(err, n, v, "a fraction from 0 to 1");
+        a->render.source_subdivision = (float)dv;
     } else if (!strcmp(n, "--seed")) {
         if (!parse_int(v, 0, 1L << 30, &iv))
             return bad_value(err, n, v, "a seed from 0 to 2^30");
@@ -346,17 +351,6 @@ static icg_status write_stats(const render_args *a, const icg_scene *scene, cons
 }
 
 /* Outputs are checked before the render, so a typo costs seconds, not hours. */
-static icg_status check_writable(const char *path, const char *what, icg_error *err)
-{
-    if (!path)
-        return ICG_OK;
-    char dir[ICG_PATH_MAX];
-    icg_path_dirname(path, dir, sizeof dir);
-    if (access(dir, W_OK | X_OK) != 0)
-        return icg_error_set(err, ICG_ERR_INPUT, "%s %s: cannot write into %s: %s", what, path, dir, strerror(errno));
-    return ICG_OK;
-}
-
 /* The irradiance cache of a render with -aa > 0 and -ab > 0: empty, or
  * -af's file when it exists, or --cache-in's as the read-only base. */
 static icg_status open_cache(render_args *a, const icg_scene *scene, icg_cache **cache, icg_error *err)
@@ -406,15 +400,15 @@ int icg_render_command(int argc, char **argv)
     if (!st)
         st = icg_view_setup(&a.view, &err);
     if (!st)
-        st = check_writable(a.output, "output", &err);
+        st = icg_path_check_writable(a.output, "output", &err);
     if (!st)
-        st = check_writable(a.png, "--png", &err);
+        st = icg_path_check_writable(a.png, "--png", &err);
     if (!st)
-        st = check_writable(a.stats, "--stats", &err);
+        st = icg_path_check_writable(a.stats, "--stats", &err);
     if (!st)
-        st = check_writable(a.cache_out, "--cache-out", &err);
+        st = icg_path_check_writable(a.cache_out, "--cache-out", &err);
     if (!st)
-        st = check_writable(a.ambient_file, "-af", &err);
+        st = icg_path_check_writable(a.ambient_file, "-af", &err);
     if (!st && a.ambient.accuracy == 0 && (a.cache_in || a.cache_out || a.ambient_file))
         st = icg_error_set(&err, ICG_ERR_INPUT, "-aa 0 renders brute force: it uses no cache (-af, --cache-in, --cache-out)");
     if (!st && a.cache_in && a.ambient_file)

@@ -38,6 +38,7 @@ void icg_render_options_default(icg_render_options *opt)
     opt->max_reflections = 8;
     opt->samples_per_pixel = 1;
     opt->direct_samples = 1;
+    opt->source_subdivision = 0.5f;
 }
 
 /* Image-plane position of sample s of pixel (px, py): stratified when spp is

@@ -29,6 +29,30 @@ static void triangle_geo(const icg_scene *s, size_t t, float n[3], float *area)
         n[0] /= l, n[1] /= l, n[2] /= l;
 }
 
+/* centroid and longest edge: what source subdivision (-ds) measures */
+static void triangle_extent(const icg_scene *s, size_t t, float centre[3], float *size)
+{
+    const uint32_t *v = s->triangles + 3 * t;
+    const float *p[3] = {s->vertices + 3 * v[0], s->vertices + 3 * v[1], s->vertices + 3 * v[2]};
+    *size = 0;
+    for (int i = 0; i < 3; i++) {
+        const float *a = p[i], *b = p[(i + 1) % 3];
+        float e = sqrtf((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) + (b[2] - a[2]) * (b[2] - a[2]));
+        *size = fmaxf(*size, e);
+    }
+    for (int k = 0; k < 3; k++)
+        centre[k] = (p[0][k] + p[1][k] + p[2][k]) / 3;
+}
+
+static void quadric_extent(const icg_quadric *q, float centre[3], float *size)
+{
+    float r = fmaxf(q->r0, q->r1);
+    bool along = q->kind == ICG_QUADRIC_CYLINDER || q->kind == ICG_QUADRIC_CONE;
+    for (int k = 0; k < 3; k++)
+        centre[k] = along ? 0.5f * (q->p0[k] + q->p1[k]) : q->p0[k];
+    *size = along ? fmaxf(2 * r, q->length) : 2 * r;
+}
+
 static icg_status build_lights(icg_scene *s, icg_error *err)
 {
     int count = 0;
@@ -52,7 +76,8 @@ static icg_status build_lights(icg_scene *s, icg_error *err)
         float nrm[3], area;
         triangle_geo(s, t, nrm, &area);
         s->lights[n] = (icg_light){ICG_LIGHT_TRIANGLE, s->triangle_material[t], (int)t, area,
-                                   icg_luminance_f(m->color) * area};
+                                   icg_luminance_f(m->color) * area, {0, 0, 0}, 0};
+        triangle_extent(s, t, s->lights[n].centre, &s->lights[n].size);
         s->triangle_light[t] = n++;
     }
     for (size_t q = 0; q < s->quadric_count; q++) {
@@ -61,7 +86,8 @@ static icg_status build_lights(icg_scene *s, icg_error *err)
             continue;
         float area = icg_quadric_area(&s->quadrics[q]);
         s->lights[n] = (icg_light){ICG_LIGHT_QUADRIC, s->quadrics[q].material, (int)q, area,
-                                   icg_luminance_f(m->color) * area};
+                                   icg_luminance_f(m->color) * area, {0, 0, 0}, 0};
+        quadric_extent(&s->quadrics[q], s->lights[n].centre, &s->lights[n].size);
         s->quadric_light[q] = n++;
     }
     /* distant sources are weighted by the power they deliver to a unit area
@@ -73,7 +99,8 @@ static icg_status build_lights(icg_scene *s, icg_error *err)
             continue;
         float omega = s->distants[d].solid_angle;
         s->lights[n++] = (icg_light){ICG_LIGHT_DISTANT, s->distants[d].material, d, omega,
-                                     icg_luminance_f(m->color) * omega};
+                                     icg_luminance_f(m->color) * omega, {0, 0, 0},
+                                     2 * acosf(s->distants[d].cos_half_angle)};
     }
     s->light_count = n;
     double sum = 0;

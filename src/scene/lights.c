@@ -88,6 +88,23 @@ bool icg_scene_sample_light(const icg_scene *s, const float pos[3], float u_sele
     return true;
 }
 
+int icg_scene_light_pieces(const icg_scene *s, const float pos[3], float u_select, float ds)
+{
+    if (s->light_count == 0 || !(ds > 0))
+        return 1;
+    const icg_light *l = &s->lights[select_light(s, u_select)];
+    float ratio; /* the light's size over its distance (distant: its angle) */
+    if (l->kind == ICG_LIGHT_DISTANT) {
+        ratio = l->size;
+    } else {
+        float d[3] = {l->centre[0] - pos[0], l->centre[1] - pos[1], l->centre[2] - pos[2]};
+        float dist = sqrtf(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        ratio = dist > 0.5f * l->size ? l->size / dist : 2.0f; /* on or in the light: as seen from its edge */
+    }
+    float pieces = ceilf(ratio / ds);
+    return pieces < 1 ? 1 : pieces > ICG_MAX_LIGHT_PIECES ? ICG_MAX_LIGHT_PIECES : (int)pieces;
+}
+
 void icg_scene_background(const icg_scene *s, const float dir[3], bool count_sampled, float radiance[3])
 {
     radiance[0] = radiance[1] = radiance[2] = 0;

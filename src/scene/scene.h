@@ -59,6 +59,8 @@ typedef struct {
     int index;           /* triangle index, quadric index or distant index */
     float area;          /* m^2 (triangle, quadric); solid angle in sr (distant) */
     float power;         /* selection weight: luminance of radiance times area */
+    float centre[3];     /* middle of the emitter (distant: unused) */
+    float size;          /* largest extent in m; distant: angular diameter in radians */
 } icg_light;
 
 typedef struct {
@@ -139,6 +141,14 @@ typedef struct {
 
 bool icg_scene_sample_light(const icg_scene *scene, const float pos[3], float u_select,
                             float u1, float u2, icg_light_sample *ls);
+
+/* Radiance's source subdivision (-ds): into how many pieces per side the light
+ * that `u_select` chooses is cut, seen from `pos`, so that each piece is
+ * smaller than `ds` times its distance (1 when ds <= 0, at most
+ * ICG_MAX_LIGHT_PIECES). Sampling each piece once (stratified u1, u2) takes
+ * the noise out of large, near lights. */
+#define ICG_MAX_LIGHT_PIECES 8
+int icg_scene_light_pieces(const icg_scene *scene, const float pos[3], float u_select, float ds);
 
 /* Radiance arriving along a ray that escaped to infinity: glow sources, and
  * (when count_sampled) the sampled distant lights. */

@@ -20,7 +20,7 @@ static double mean_luminance(const icg_image *img)
     return sum / (img->width * img->height);
 }
 
-static double render_mean(icg_scene *scene, const char *view_args, int bounces, int spp)
+static double render_mean_ds(icg_scene *scene, const char *view_args, int bounces, int spp, float ds)
 {
     icg_view view;
     icg_view_default(&view);
@@ -39,12 +39,20 @@ static double render_mean(icg_scene *scene, const char *view_args, int bounces, 
     icg_render_options_default(&opt);
     opt.ambient_bounces = bounces;
     opt.samples_per_pixel = spp;
+    opt.source_subdivision = ds;
     opt.quiet = true;
     icg_image img;
     assert_int_equal(icg_render_frame(scene, &view, 16, 16, &opt, &img, NULL, &err), ICG_OK);
     double m = mean_luminance(&img);
     icg_image_free(&img);
     return m;
+}
+
+static double render_mean(icg_scene *scene, const char *view_args, int bounces, int spp)
+{
+    icg_render_options opt;
+    icg_render_options_default(&opt);
+    return render_mean_ds(scene, view_args, bounces, spp, opt.source_subdivision);
 }
 
 /* Inside a closed sphere of reflectance rho whose inner surface glows with
@@ -100,11 +108,48 @@ static void lambertian_plane_under_a_distant_source_has_radiance_rho_e_over_pi(v
     }
 }
 
+/* Irradiance at distance c under the corner of a parallel a x b rectangle of
+ * radiance L: pi L times the form factor of a differential area to it. */
+static double corner_irradiance(double L, double a, double b, double c)
+{
+    double x = a / c, y = b / c;
+    return L / 2 * (x / sqrt(1 + x * x) * atan(y / sqrt(1 + x * x)) + y / sqrt(1 + y * y) * atan(x / sqrt(1 + y * y)));
+}
+
+/* A floor 0.25 m under the middle of a 1 m square lamp: the lamp fills most
+ * of the sky, so it is cut into the most pieces. With and without source
+ * subdivision the radiance is rho E / pi (E from the form factor of four
+ * corner rectangles); subdivision only takes noise out. */
+static void floor_under_a_near_lamp_is_right_with_and_without_source_subdivision(void **state)
+{
+    (void)state;
+    const double rho = 0.5, L = 10.0, h = 0.25;
+    char text[512];
+    snprintf(text, sizeof text,
+             "void plastic ground 0 0 5 %g %g %g 0 0\n"
+             "void light lamp 0 0 3 %g %g %g\n"
+             "lamp polygon panel 0 0 12 -.5 -.5 %g -.5 .5 %g .5 .5 %g .5 -.5 %g\n"
+             "ground polygon floor 0 0 12 -5 -5 0 5 -5 0 5 5 0 -5 5 0\n",
+             rho, rho, rho, L, L, L, h, h, h, h);
+    icg_scene *scene;
+    icg_error err;
+    assert_int_equal(fixture_load(text, &scene, &err), ICG_OK);
+    double expect = rho / M_PI * 4 * corner_irradiance(L, 0.5, 0.5, h);
+    /* a 0.4-degree view from the side: about 2 mm of floor around the middle */
+    const char *view = "-vp 2 0 0.2 -vd -1 0 -0.1 -vu 0 0 1 -vh 0.4 -vv 0.4";
+    double plain = render_mean_ds(scene, view, 0, 64, 0);
+    double cut = render_mean_ds(scene, view, 0, 16, 0.2f);
+    assert_float_equal(plain, expect, 0.01 * expect);
+    assert_float_equal(cut, expect, 0.01 * expect);
+    icg_scene_free(scene);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(furnace_gives_the_geometric_series_for_every_bounce_count),
         cmocka_unit_test(lambertian_plane_under_a_distant_source_has_radiance_rho_e_over_pi),
+        cmocka_unit_test(floor_under_a_near_lamp_is_right_with_and_without_source_subdivision),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

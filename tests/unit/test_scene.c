@@ -142,6 +142,30 @@ static void light_polygons_and_sources_become_sampled_lights_glow_skies_do_not(v
     icg_scene_free(s);
 }
 
+/* -ds: a light is cut so each piece's size over its distance is below ds.
+ * The lamp's triangles have a longest edge of sqrt(2) and centroids 1/3 m
+ * from the middle; the sun is 0.5 degrees wide. */
+static void source_subdivision_counts_pieces_by_size_over_distance(void **state)
+{
+    (void)state;
+    icg_scene *s = load_ok("void light lamp 0 0 3 1 1 1\n"
+                           "lamp polygon l 0 0 12 -.5 -.5 0 .5 -.5 0 .5 .5 0 -.5 .5 0\n"
+                           "lamp source sun 0 0 4 0 0 1 0.5\n");
+    int lights;
+    const icg_light *l = icg_scene_lights(s, &lights);
+    assert_int_equal(lights, 3);
+    assert_float_equal(l[0].size, sqrtf(2), 1e-6);
+    float far[3] = {l[0].centre[0], l[0].centre[1], 10}, near[3] = {l[0].centre[0], l[0].centre[1], 0.01f};
+    float u = 0.1f; /* chooses the first triangle (the two share the power) */
+    assert_int_equal(icg_scene_light_pieces(s, far, u, 0.2f), 1);  /* 0.141 / 0.2 */
+    assert_int_equal(icg_scene_light_pieces(s, far, u, 0.05f), 3); /* 0.141 / 0.05 = 2.8 */
+    assert_int_equal(icg_scene_light_pieces(s, far, u, 0), 1);     /* off */
+    assert_int_equal(icg_scene_light_pieces(s, near, u, 0.2f), ICG_MAX_LIGHT_PIECES);
+    assert_int_equal(icg_scene_light_pieces(s, far, 0.99f, 0.2f), 1); /* the sun: 0.0087 rad */
+    assert_int_equal(icg_scene_light_pieces(s, far, 0.99f, 0.001f), ICG_MAX_LIGHT_PIECES);
+    icg_scene_free(s);
+}
+
 static void several_files_share_one_name_space(void **state)
 {
     (void)state;
@@ -220,6 +244,7 @@ int main(void)
         cmocka_unit_test(xform_moves_rotates_and_mirrors_included_files),
         cmocka_unit_test(genbox_makes_a_closed_box_facing_out_or_in),
         cmocka_unit_test(light_polygons_and_sources_become_sampled_lights_glow_skies_do_not),
+        cmocka_unit_test(source_subdivision_counts_pieces_by_size_over_distance),
         cmocka_unit_test(several_files_share_one_name_space),
         cmocka_unit_test(meshes_load_through_the_mesh_primitive_and_from_the_command_line),
         cmocka_unit_test(bad_input_is_reported_with_file_and_line),
