@@ -24,10 +24,12 @@ TEST_SRC = $(wildcard tests/unit/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/unit/%.c=$(BUILD)/tests/%)
 TOOL_SRC = $(wildcard tests/tools/*.c)
 TOOL_BIN = $(TOOL_SRC:tests/tools/%.c=$(BUILD)/tools/%)
+SCENEGEN_SRC = $(wildcard scenes/gen/*.c)
+SCENEGEN = $(BUILD)/scenegen
 BENCH_SRC = $(wildcard bench/*.c)
 BENCH_BIN = $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 
-.PHONY: all deps test unit integration asan tsan bench install clean help demo cornell
+.PHONY: all deps test unit integration asan tsan bench install clean help demo cornell scenes
 
 all: deps $(BIN)
 
@@ -38,6 +40,7 @@ help:
 	@echo "make tsan       the concurrent cache test under ThreadSanitizer"
 	@echo "make bench      benchmarks (prints figures)"
 	@echo "make cornell    render scenes/cornell to out/cornell.exr and out/cornell.png"
+	@echo "make scenes     generate the procedural scenes' geometry (scenes/*/generated/)"
 	@echo "make install    install to PREFIX (default /usr/local)"
 	@echo "make clean      remove build products"
 
@@ -68,10 +71,19 @@ $(BUILD)/bench/%: bench/%.c $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -o $@ $< $(LIB) $(DEP_LIBS) $(LDFLAGS)
 
+# The procedural scenes' geometry (scenes/*/generated/, not in git) comes from
+# scenes/gen; scenes/gen/generate.sh rebuilds only what is missing or stale.
+$(SCENEGEN): $(SCENEGEN_SRC)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_BASE) $(OPT) $(SAN) -Iscenes/gen -o $@ $(SCENEGEN_SRC) -lm $(LDFLAGS)
+
+scenes: $(SCENEGEN)
+	@scenes/gen/generate.sh $(abspath $(SCENEGEN))
+
 unit: deps $(TEST_BIN)
 	@tests/run-unit.sh $(TEST_BIN)
 
-integration: deps $(BIN) $(TOOL_BIN)
+integration: deps scenes $(BIN) $(TOOL_BIN)
 	@ICGRID=$(abspath $(BIN)) TOOLS=$(abspath $(BUILD)/tools) SANITIZED=$(if $(SAN),1,0) tests/run-integration.sh
 
 test: unit integration

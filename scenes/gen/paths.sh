@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# paths.sh: makes every scene's camera path from its key views with
+# `icgrid path`, at the frame counts below (the committed scenes/*/*.vf paths
+# are this script's output; tests/integration/test_path.sh checks that).
+#   scenes/gen/paths.sh [OUTDIR]   write OUTDIR/FOLDER/PATH.vf (default: scenes/ itself)
+#   scenes/gen/paths.sh --list     print "FOLDER/PATH.vf SCENE.rad" for each path
+# env: ICGRID (default bin/icgrid)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+icgrid=${ICGRID:-bin/icgrid}
+
+# folder   key views        path       frames  the scene it must miss
+table="
+cornell    walk.keys.vf     walk.vf    120     cornell.rad
+corridor   walk.keys.vf     walk.vf    240     corridor.rad
+gallery    walk.keys.vf     walk.vf    240     gallery.rad
+temple     walk.keys.vf     walk.vf    240     temple.rad
+temple     rotate.keys.vf   rotate.vf  180     temple.rad
+"
+
+if [[ ${1:-} == --list ]]; then
+    while read -r folder keys path frames scene; do
+        [[ -n $folder && -f scenes/$folder/$keys ]] && echo "$folder/$path scenes/$folder/$scene"
+    done <<<"$table"
+    exit 0
+fi
+out=${1:-scenes}
+while read -r folder keys path frames scene; do
+    [[ -n $folder && -f scenes/$folder/$keys ]] || continue
+    mkdir -p "$out/$folder"
+    "$icgrid" path --frames "$frames" -o "$out/$folder/$path" "scenes/$folder/$keys"
+done <<<"$table"
