@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "eval/eval.h"
 #include "icache/icache.h"
 #include "render/render.h"
 
@@ -17,6 +18,8 @@ static const command commands[] = {
     {"render", icg_render_command, "render one frame of a Radiance scene to OpenEXR"},
     {"cache", icg_cache_command, "inspect irradiance cache files: info, dump, verify"},
     {"path", icg_path_command, "make a camera path from key views; check that it misses the walls"},
+    {"bfm", icg_bfm_command, "flicker of an animation: BFM, tile BFM, flicker index, plots, heat maps"},
+    {"diff", icg_diff_command, "an image against a reference: RMSE, relative RMSE, max error, PSNR"},
 };
 
 static void usage(FILE *fp)

@@ -287,8 +287,9 @@ static icg_status check_magic(const char *path, icg_error *err)
     static const unsigned char magic[4] = {0x76, 0x2f, 0x31, 0x01};
     unsigned char head[4];
     FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return icg_error_set(err, ICG_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    if (!fp) /* a missing or forbidden file is the caller's input; anything else the system's */
+        return icg_error_set(err, errno == ENOENT || errno == ENOTDIR || errno == EACCES ? ICG_ERR_INPUT : ICG_ERR_IO,
+                             "%s: cannot open: %s", path, strerror(errno));
     size_t n = fread(head, 1, sizeof head, fp);
     int e = errno, failed = ferror(fp);
     fclose(fp);

@@ -12,7 +12,8 @@ command -v valgrind >/dev/null || { echo "test_valgrind: valgrind is not install
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 # shellcheck disable=SC2054  # the comma belongs to valgrind's option value
-vg=(valgrind -q --leak-check=full --errors-for-leak-kinds=definite,indirect --error-exitcode=99)
+vg=(valgrind -q --leak-check=full --show-leak-kinds=definite,indirect --errors-for-leak-kinds=definite,indirect
+    --error-exitcode=99)
 "${vg[@]}" "$ICGRID" render -vf scenes/cornell/default.vf -x 12 -y 12 -ab 1 --spp 2 -q --aov depth,normal,albedo \
     -o "$out/a.exr" --png "$out/a.png" --stats "$out/a.json" scenes/cornell/cornell.rad
 for bad in tests/bad/undefined_modifier.rad tests/bad/garbage.obj; do
@@ -26,3 +27,23 @@ for bad in tests/bad/undefined_modifier.rad tests/bad/garbage.obj; do
         exit 1
     fi
 done
+# the path tool, the metrics (with every output) and a refused frame list
+"${vg[@]}" "$ICGRID" path --frames 20 -o "$out/p_0001.vf" scenes/cornell/walk.keys.vf
+"${vg[@]}" "$ICGRID" path --check "$out/p_0001.vf" scenes/cornell/cornell.rad >/dev/null
+mkdir "$out/frames"
+"$ICGRID" render -vf scenes/cornell/default.vf -x 12 -y 12 -ab 1 --seed 1 -q -o "$out/frames/frame_0001.exr" \
+    scenes/cornell/cornell.rad
+cp "$out/a.exr" "$out/frames/frame_0000.exr"
+cp "$out/a.exr" "$out/frames/frame_0002.exr"
+"${vg[@]}" "$ICGRID" bfm --tiles 4 --csv "$out/b.csv" --heatmap "$out/h.png" --plot "$out/p.png" --index \
+    --series "one=$out/frames" --series "two=$out/frames/frame_*.exr" >/dev/null 2>&1
+"${vg[@]}" "$ICGRID" diff --heatmap "$out/d.png" "$out/frames/frame_0000.exr" "$out/frames/frame_0001.exr" >/dev/null
+set +e
+"${vg[@]}" "$ICGRID" bfm "$out/frames/frame_0000.exr" "$out/p_0001.vf" 2>"$out/err"
+rc=$?
+set -e
+if [ "$rc" -ne 2 ]; then
+    echo "test_valgrind: bfm of a non-image: exit status $rc, expected 2" >&2
+    cat "$out/err" >&2
+    exit 1
+fi

@@ -650,7 +650,7 @@ static void exr_read_refuses_a_missing_file(void **state)
     const char *path = file_in(state, "absent.exr");
     icg_image img;
     icg_error err;
-    assert_int_equal(icg_image_read_exr(&img, path, &err), ICG_ERR_IO);
+    assert_int_equal(icg_image_read_exr(&img, path, &err), ICG_ERR_INPUT); /* the user named it: exit 2 */
     assert_non_null(strstr(err.message, path));
     assert_non_null(strstr(err.message, "No such file"));
 }
