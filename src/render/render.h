@@ -77,6 +77,8 @@ typedef struct {
     uint64_t camera_rays, shadow_rays, diffuse_rays, specular_rays;
     double seconds;             /* wall clock of the render itself */
     int threads;
+    uint64_t pixels;            /* pixels rendered */
+    bool stopped;               /* a schedule's stop rule ended the render early */
 } icg_render_stats;
 
 /* Renders one frame into img (allocated here; the caller frees it). The
@@ -86,8 +88,25 @@ icg_status icg_render_frame(const icg_scene *scene, const icg_view *view, int wi
                             const icg_render_options *opt, icg_image *img, icg_render_stats *stats,
                             icg_error *err);
 
-/* `icgrid render ...`: returns the process exit status. */
+/* Pass 1: pixels in a given order, handed to threads `chunk` at a time;
+ * after each chunk, stop(user, pixels done) may end the render (the pixels
+ * under way finish). Pixels not rendered stay black; `traced` (width*height
+ * bytes, or NULL) gets a 1 for each pixel rendered. */
+typedef struct {
+    const uint32_t *order;       /* pixel indices y*width+x */
+    uint32_t count, chunk;
+    bool (*stop)(void *user, uint64_t pixels_done);
+    void *user;
+    unsigned char *traced;
+} icg_pixel_schedule;
+
+icg_status icg_render_scheduled(const icg_scene *scene, const icg_view *view, int width, int height,
+                                const icg_render_options *opt, const icg_pixel_schedule *schedule, icg_image *img,
+                                icg_render_stats *stats, icg_error *err);
+
+/* `icgrid render ...` and `icgrid prepass ...`: return the exit status. */
 int icg_render_command(int argc, char **argv);
+int icg_prepass_command(int argc, char **argv);
 
 
 /* ---- camera paths (path.c) ---- */
@@ -108,6 +127,17 @@ icg_status icg_path_make(const icg_view *keys, int key_count, const icg_path_opt
 
 /* Every view of a view file, set up; *views is for the caller to free. */
 icg_status icg_view_file_all(const char *path, icg_view **views, int *count, icg_error *err);
+
+/* ---- keyframes (keyframes.c) ---- */
+
+/* The γ rule (DESIGN.md): n keyframes of `count` frames, in frame order, into
+ * picked (room for min(n, count)); *picked_count gets how many. cumulative
+ * (count values, or NULL) receives C_i. n >= count picks every frame. */
+icg_status icg_keyframes_select(const icg_view *frames, int count, int n, int *picked, int *picked_count,
+                                double *cumulative, icg_error *err);
+
+/* `icgrid keyframes -n N PATH.vf`. */
+int icg_keyframes_command(int argc, char **argv);
 
 /* `icgrid path`: makes and checks camera paths. */
 int icg_path_command(int argc, char **argv);

@@ -1,5 +1,6 @@
-/* render_cmd.c: `icgrid render`, the single-frame job: options (Radiance's
- * names, with long aliases), scene loading, output files and statistics. */
+/* render_cmd.c: `icgrid render`, the single-frame job, and `icgrid prepass`,
+ * the pass-1 job: options (Radiance's names, with long aliases), scene
+ * loading, output files and statistics. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -11,6 +12,7 @@
 #include "base/atomicfile.h"
 #include "base/path.h"
 #include "base/progress.h"
+#include "base/sobol.h"
 #include "render.h"
 
 typedef struct {
@@ -19,54 +21,70 @@ typedef struct {
     int values;         /* how many values follow */
     const char *args;   /* value names for --help */
     const char *help;
+    int only;           /* 0: both commands, ONLY_RENDER, ONLY_PREPASS */
 } option_info;
 
+enum { ONLY_RENDER = 1, ONLY_PREPASS = 2 };
+
 static const option_info options[] = {
-    {"-vf", "--view-file", 1, "FILE", "view file, one view a line (Radiance -vf); with --frame, a camera path"},
-    {"--frame", NULL, 1, "K", "take view line K (0 = first) of the -vf file; also seeds the random streams"},
-    {"-vtv", NULL, 0, "", "perspective view (the only view type supported)"},
-    {"-vp", "--view-point", 3, "X Y Z", "view point (Radiance -vp)"},
-    {"-vd", "--view-dir", 3, "X Y Z", "view direction (Radiance -vd)"},
-    {"-vu", "--view-up", 3, "X Y Z", "view up vector (Radiance -vu)"},
-    {"-vh", "--view-horiz", 1, "DEG", "horizontal field of view in degrees (Radiance -vh)"},
-    {"-vv", "--view-vert", 1, "DEG", "vertical field of view in degrees (Radiance -vv)"},
-    {"-vs", "--view-shift", 1, "F", "view shift, in image widths (Radiance -vs)"},
-    {"-vl", "--view-lift", 1, "F", "view lift, in image heights (Radiance -vl)"},
-    {"-x", "--width", 1, "W", "maximum image width in pixels (rpict -x)"},
-    {"-y", "--height", 1, "H", "maximum image height in pixels (rpict -y)"},
-    {"-pa", "--pixel-aspect", 1, "A", "pixel aspect; 0 keeps -x and -y exactly (rpict -pa, default 1)"},
-    {"-ab", "--ambient-bounces", 1, "N", "diffuse bounces, computed exactly, no weight cut-off (Radiance -ab, default 0)"},
-    {"-aa", "--ambient-accuracy", 1, "A", "ambient accuracy: the irradiance cache's error limit (Radiance -aa, default 0.1); 0 = brute-force Monte Carlo"},
-    {"-ar", "--ambient-resolution", 1, "N", "ambient resolution: minimum record radius = scene size / N (Radiance -ar, default 256; 0 = none)"},
-    {"-ad", "--ambient-divisions", 1, "N", "hemisphere samples of a new cache record (Radiance -ad, default 1024)"},
-    {"-as", "--ambient-supersamples", 1, "N", "extra samples in a record's divisions of highest variance (Radiance -as, default 512)"},
-    {"-af", "--ambient-file", 1, "FILE.icc", "cache file read at the start and written back with the new records (Radiance -af)"},
-    {"--cache-in", NULL, 1, "FILE.icc", "read-only base cache; new records stay in memory (pass 2 of the pipeline)"},
-    {"--cache-out", NULL, 1, "FILE.icc", "write the cache (base and new records) at the end"},
-    {"-av", "--ambient-value", 3, "R G B", "radiance added where the bounces run out (Radiance -av, default 0)"},
-    {"-lr", "--max-reflections", 1, "N", "specular events along a path (Radiance -lr, default 8)"},
-    {"--spp", "--samples", 1, "N", "jittered samples per pixel (stratified when a square; default 1)"},
-    {"--direct-samples", NULL, 1, "N", "light samples at each camera hit (default 1): smoother soft shadows"},
-    {"-ds", "--source-subdivision", 1, "F", "cut lights into pieces smaller than F times their distance, one shadow ray each, at every hit (Radiance -ds; default 0.5, as costly as Radiance's 0.2, which skips rays by -dc; 0 = one ray)"},
-    {"--seed", NULL, 1, "S", "another set of random streams (default 0)"},
-    {"-n", "--threads", 1, "N", "threads (default: every core); the image does not depend on it"},
-    {"-o", "--output", 1, "FILE.exr", "output OpenEXR frame (half RGB)"},
-    {"--aov", NULL, 1, "LIST", "extra channels: any of depth,normal,albedo"},
-    {"--png", NULL, 1, "FILE.png", "also write a tone-mapped sRGB preview"},
-    {"--exposure", NULL, 1, "STOPS", "preview exposure: values are scaled by 2^STOPS (default 0)"},
-    {"--stats", NULL, 1, "FILE.json", "write the job's statistics (times, rays by kind, peak memory)"},
-    {"-q", "--quiet", 0, "", "no progress bar (batch jobs)"},
-    {"-h", "--help", 0, "", "this help"},
+    {"-vf", "--view-file", 1, "FILE", "view file, one view a line (Radiance -vf); with --frame, a camera path", 0},
+    {"--frame", NULL, 1, "K", "take view line K (0 = first) of the -vf file; also seeds the random streams", 0},
+    {"-vtv", NULL, 0, "", "perspective view (the only view type supported)", 0},
+    {"-vp", "--view-point", 3, "X Y Z", "view point (Radiance -vp)", 0},
+    {"-vd", "--view-dir", 3, "X Y Z", "view direction (Radiance -vd)", 0},
+    {"-vu", "--view-up", 3, "X Y Z", "view up vector (Radiance -vu)", 0},
+    {"-vh", "--view-horiz", 1, "DEG", "horizontal field of view in degrees (Radiance -vh)", 0},
+    {"-vv", "--view-vert", 1, "DEG", "vertical field of view in degrees (Radiance -vv)", 0},
+    {"-vs", "--view-shift", 1, "F", "view shift, in image widths (Radiance -vs)", 0},
+    {"-vl", "--view-lift", 1, "F", "view lift, in image heights (Radiance -vl)", 0},
+    {"-x", "--width", 1, "W", "maximum image width in pixels (rpict -x)", 0},
+    {"-y", "--height", 1, "H", "maximum image height in pixels (rpict -y)", 0},
+    {"-pa", "--pixel-aspect", 1, "A", "pixel aspect; 0 keeps -x and -y exactly (rpict -pa, default 1)", 0},
+    {"-ab", "--ambient-bounces", 1, "N", "diffuse bounces, computed exactly, no weight cut-off (Radiance -ab, default 0)", 0},
+    {"-aa", "--ambient-accuracy", 1, "A", "ambient accuracy: the irradiance cache's error limit (Radiance -aa, default 0.1); 0 = brute-force Monte Carlo", 0},
+    {"-ar", "--ambient-resolution", 1, "N", "ambient resolution: minimum record radius = scene size / N (Radiance -ar, default 256; 0 = none)", 0},
+    {"-ad", "--ambient-divisions", 1, "N", "hemisphere samples of a new cache record (Radiance -ad, default 1024)", 0},
+    {"-as", "--ambient-supersamples", 1, "N", "extra samples in a record's divisions of highest variance (Radiance -as, default 512)", 0},
+    {"-af", "--ambient-file", 1, "FILE.icc", "cache file read at the start and written back with the new records (Radiance -af)", ONLY_RENDER},
+    {"--cache-in", NULL, 1, "FILE.icc", "read-only base cache; new records stay in memory (pass 2 of the pipeline)", 0},
+    {"--cache-out", NULL, 1, "FILE.icc", "write the cache (base and new records) at the end", 0},
+    {"-av", "--ambient-value", 3, "R G B", "radiance added where the bounces run out (Radiance -av, default 0)", 0},
+    {"-lr", "--max-reflections", 1, "N", "specular events along a path (Radiance -lr, default 8)", 0},
+    {"--spp", "--samples", 1, "N", "jittered samples per pixel (stratified when a square; default 1)", 0},
+    {"--direct-samples", NULL, 1, "N", "light samples at each camera hit (default 1): smoother soft shadows", 0},
+    {"-ds", "--source-subdivision", 1, "F", "cut lights into pieces smaller than F times their distance, one shadow ray each, at every hit (Radiance -ds; default 0.5, as costly as Radiance's 0.2, which skips rays by -dc; 0 = one ray)", 0},
+    {"--seed", NULL, 1, "S", "another set of random streams (default 0)", 0},
+    {"-n", "--threads", 1, "N", "threads (default: every core); the image does not depend on it", 0},
+    {"-o", "--output", 1, "FILE.exr", "output OpenEXR frame (half RGB); prepass: the pixels traced, the rest black", 0},
+    {"--stop-ratio", NULL, 1, "R", "stop when level-0 cache hits reach R x misses (default 10)", ONLY_PREPASS},
+    {"--base-rays", NULL, 1, "N", "trace at least N primary rays before the stop rule applies (default 128)", ONLY_PREPASS},
+    {"--preview", NULL, 1, "FILE.png", "the traced pixels (the rest dark blue), tone-mapped", ONLY_PREPASS},
+    {"--aov", NULL, 1, "LIST", "extra channels: any of depth,normal,albedo", 0},
+    {"--png", NULL, 1, "FILE.png", "also write a tone-mapped sRGB preview", 0},
+    {"--exposure", NULL, 1, "STOPS", "preview exposure: values are scaled by 2^STOPS (default 0)", 0},
+    {"--stats", NULL, 1, "FILE.json", "write the job's statistics (times, rays by kind, peak memory)", 0},
+    {"-q", "--quiet", 0, "", "no progress bar (batch jobs)", 0},
+    {"-h", "--help", 0, "", "this help", 0},
 };
 #define OPTION_COUNT ((int)(sizeof options / sizeof options[0]))
 
-static void usage(FILE *fp)
+static void usage(FILE *fp, bool prepass)
 {
-    fprintf(fp, "usage: icgrid render [options] -o FRAME.exr SCENE...\n\n"
-                "Renders one frame of Radiance-format scene files (.rad; meshes .obj .ply .gltf)\n"
-                "with global illumination: an irradiance cache (-aa > 0) or brute-force Monte\n"
-                "Carlo (-aa 0, the reference).\n\noptions:\n");
+    if (prepass)
+        fprintf(fp, "usage: icgrid prepass [options] --cache-out SHARD.icc SCENE...\n\n"
+                    "Pass 1 of the two-pass pipeline for one keyframe: traces the frame's pixels in\n"
+                    "the order of a 2D base-2 Sobol' sequence (scrambled by --seed; 0: none) with\n"
+                    "full shading, so records are made at every bounce level, and stops after\n"
+                    "--base-rays primary rays as soon as level-0 cache hits reach --stop-ratio x\n"
+                    "misses. Writes the records (the shard) to --cache-out. Needs -aa > 0, -ab > 0.\n\noptions:\n");
+    else
+        fprintf(fp, "usage: icgrid render [options] -o FRAME.exr SCENE...\n\n"
+                    "Renders one frame of Radiance-format scene files (.rad; meshes .obj .ply .gltf)\n"
+                    "with global illumination: an irradiance cache (-aa > 0) or brute-force Monte\n"
+                    "Carlo (-aa 0, the reference).\n\noptions:\n");
     for (int i = 0; i < OPTION_COUNT; i++) {
+        if (options[i].only == (prepass ? ONLY_RENDER : ONLY_PREPASS))
+            continue;
         char left[64];
         snprintf(left, sizeof left, "%s%s%s %s", options[i].name, options[i].alias ? ", " : "",
                  options[i].alias ? options[i].alias : "", options[i].args);
@@ -74,10 +92,11 @@ static void usage(FILE *fp)
     }
 }
 
-static const option_info *find_option(const char *arg)
+static const option_info *find_option(const char *arg, bool prepass)
 {
     for (int i = 0; i < OPTION_COUNT; i++)
-        if (!strcmp(arg, options[i].name) || (options[i].alias && !strcmp(arg, options[i].alias)))
+        if ((!strcmp(arg, options[i].name) || (options[i].alias && !strcmp(arg, options[i].alias))) &&
+            options[i].only != (prepass ? ONLY_RENDER : ONLY_PREPASS))
             return &options[i];
     return NULL;
 }
@@ -90,6 +109,10 @@ typedef struct {
     const char *output, *png, *stats;
     const char *ambient_file, *cache_in, *cache_out;
     icg_ambient_options ambient;
+    bool prepass;               /* icgrid prepass */
+    double stop_ratio;          /* --stop-ratio */
+    long base_rays;             /* --base-rays */
+    const char *preview;        /* --preview */
     double exposure;
     int frame;
     const char **scenes;
@@ -215,6 +238,16 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
         a->png = v;
     } else if (!strcmp(n, "--stats")) {
         a->stats = v;
+    } else if (!strcmp(n, "--stop-ratio")) {
+        if (!parse_real(v, &dv) || dv < 0 || dv > 1e9)
+            return bad_value(err, n, v, "a ratio from 0 to 10^9");
+        a->stop_ratio = dv;
+    } else if (!strcmp(n, "--base-rays")) {
+        if (!parse_int(v, 0, 1L << 40, &iv))
+            return bad_value(err, n, v, "a ray count from 0");
+        a->base_rays = iv;
+    } else if (!strcmp(n, "--preview")) {
+        a->preview = v;
     } else if (!strcmp(n, "--exposure")) {
         if (!parse_real(v, &dv) || fabs(dv) > 64)
             return bad_value(err, n, v, "an exposure in stops from -64 to 64");
@@ -231,9 +264,12 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
     return ICG_OK; /* --frame was read before; -v options are applied by the caller */
 }
 
-static icg_status parse_args(render_args *a, int argc, char **argv, icg_error *err)
+static icg_status parse_args(render_args *a, int argc, char **argv, bool prepass, icg_error *err)
 {
     memset(a, 0, sizeof *a);
+    a->prepass = prepass;
+    a->stop_ratio = 10;
+    a->base_rays = 128;
     icg_view_default(&a->view);
     icg_render_options_default(&a->render);
     icg_ambient_options_default(&a->ambient);
@@ -257,7 +293,7 @@ static icg_status parse_args(render_args *a, int argc, char **argv, icg_error *e
             a->scenes[a->scene_count++] = arg;
             continue;
         }
-        const option_info *o = find_option(arg);
+        const option_info *o = find_option(arg, a->prepass);
         if (!o && !strncmp(arg, "-vt", 3)) {
             icg_status vst;
             int j = 0;
@@ -267,7 +303,8 @@ static icg_status parse_args(render_args *a, int argc, char **argv, icg_error *e
             continue;
         }
         if (!o)
-            return icg_error_set(err, ICG_ERR_INPUT, "unknown option %s (see icgrid render --help)", arg);
+            return icg_error_set(err, ICG_ERR_INPUT, "unknown option %s (see icgrid %s --help)", arg,
+                                 a->prepass ? "prepass" : "render");
         if (i + o->values >= argc)
             return icg_error_set(err, ICG_ERR_INPUT, "%s needs %d value%s (%s)", arg, o->values,
                                  o->values == 1 ? "" : "s", o->args);
@@ -323,7 +360,8 @@ static icg_status write_stats(const render_args *a, const icg_scene *scene, cons
     if (st)
         return st;
     FILE *fp = af.fp;
-    fprintf(fp, "{\n  \"command\": \"render\",\n  \"frame\": %d,\n  \"scene_files\": [", a->frame);
+    fprintf(fp, "{\n  \"command\": \"%s\",\n  \"frame\": %d,\n  \"scene_files\": [", a->prepass ? "prepass" : "render",
+            a->frame);
     for (int i = 0; i < a->scene_count; i++) {
         fputc('"', fp);
         for (const char *c = a->scenes[i]; *c; c++) /* JSON string escaping */
@@ -341,6 +379,16 @@ static icg_status write_stats(const render_args *a, const icg_scene *scene, cons
     fprintf(fp, "  \"width\": %d,\n  \"height\": %d,\n  \"spp\": %d,\n  \"ambient_bounces\": %d,\n  \"threads\": %d,\n",
             w, h, a->render.samples_per_pixel, a->render.ambient_bounces, rs->threads);
     write_cache_stats(fp, cache);
+    if (a->prepass) { /* pass 1: how far the Sobol order went and why it stopped */
+        icg_level_stats ls = icg_cache_level_stats(cache, 0);
+        fprintf(fp, "  \"pixels_traced\": %llu,\n  \"pixels\": %d,\n  \"primary_rays\": %llu,\n"
+                    "  \"hits\": %llu,\n  \"misses\": %llu,\n  \"ratio\": %.6g,\n  \"records\": %zu,\n"
+                    "  \"stopped\": \"%s\",\n",
+                (unsigned long long)rs->pixels, w * h, (unsigned long long)rs->camera_rays,
+                (unsigned long long)ls.hits, (unsigned long long)ls.misses,
+                ls.misses ? (double)ls.hits / (double)ls.misses : 0.0, icg_cache_count(cache) - icg_cache_base_count(cache),
+                rs->stopped ? "ratio reached" : "every pixel traced");
+    }
     fprintf(fp, "  \"seconds\": {\"load\": %.6f, \"render\": %.6f, \"total\": %.6f},\n", load_s, rs->seconds, total_s);
     fprintf(fp, "  \"rays\": {\"camera\": %llu, \"shadow\": %llu, \"diffuse\": %llu, \"specular\": %llu, \"total\": %llu},\n",
             (unsigned long long)rs->camera_rays, (unsigned long long)rs->shadow_rays,
@@ -375,26 +423,87 @@ static icg_status open_cache(render_args *a, const icg_scene *scene, icg_cache *
     return st;
 }
 
-static int fail(icg_error *err)
+static int fail(const render_args *a, icg_error *err)
 {
-    fprintf(stderr, "icgrid render: %s\n", err->message);
+    fprintf(stderr, "icgrid %s: %s\n", a->prepass ? "prepass" : "render", err->message);
     return icg_error_exit_code(err->status);
 }
 
-int icg_render_command(int argc, char **argv)
+/* Pass 1's stop rule (DESIGN.md): after at least --base-rays primary rays,
+ * stop as soon as level-0 hits reach --stop-ratio x level-0 misses,
+ * counted from the job's start. */
+typedef struct {
+    const render_args *args;
+    icg_cache *cache;
+} stop_rule;
+
+static bool stop_now(void *user, uint64_t pixels_done)
+{
+    const stop_rule *r = user;
+    uint64_t rays = pixels_done * (uint64_t)r->args->render.samples_per_pixel;
+    if (rays < (uint64_t)r->args->base_rays)
+        return false;
+    icg_level_stats ls = icg_cache_level_stats(r->cache, 0);
+    return (double)ls.hits >= r->args->stop_ratio * (double)ls.misses;
+}
+
+/* The traced pixels as rendered, the others dark blue. */
+static icg_status write_preview(const render_args *a, const icg_image *img, const unsigned char *traced,
+                                icg_error *err)
+{
+    icg_image p;
+    icg_status st = icg_image_init(&p, img->width, img->height, err);
+    if (st)
+        return st;
+    double scale = pow(2.0, a->exposure);
+    for (size_t i = 0; i < (size_t)img->width * img->height; i++)
+        for (int k = 0; k < 3; k++)
+            p.rgb[3 * i + k] = traced[i] ? img->rgb[3 * i + k] : (float)((k == 2 ? 0.05 : 0.005) / scale);
+    st = icg_image_write_png(&p, a->exposure, a->preview, err);
+    icg_image_free(&p);
+    return st;
+}
+
+/* Renders the frame: all of it, or for prepass in Sobol order until the
+ * stop rule fires. */
+static icg_status render(const render_args *a, const icg_scene *scene, icg_cache *cache, int w, int h,
+                         icg_image *img, icg_render_stats *rs, unsigned char **traced, icg_error *err)
+{
+    if (!a->prepass)
+        return icg_render_frame(scene, &a->view, w, h, &a->render, img, rs, err);
+    uint32_t *order = NULL;
+    icg_status st = icg_sobol_pixel_order(w, h, a->render.seed, &order, err);
+    if (!st && !(*traced = calloc((size_t)w * (size_t)h, 1)))
+        st = icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
+    stop_rule rule = {a, cache};
+    /* small chunks: the rule is checked often, and threads stay busy */
+    icg_pixel_schedule sc = {order, (uint32_t)w * (uint32_t)h, 16, stop_now, &rule, traced ? *traced : NULL};
+    if (!st)
+        st = icg_render_scheduled(scene, &a->view, w, h, &a->render, &sc, img, rs, err);
+    free(order);
+    return st;
+}
+
+static int run(int argc, char **argv, bool prepass)
 {
     double t0 = icg_now();
     icg_error err;
     icg_error_clear(&err);
     render_args a;
-    icg_status st = parse_args(&a, argc, argv, &err);
+    icg_status st = parse_args(&a, argc, argv, prepass, &err);
     if (!st && a.help) {
-        usage(stdout);
+        usage(stdout, prepass);
         free(a.scenes);
         return 0;
     }
-    if (!st && !a.output)
+    if (!st && !a.output && !prepass)
         st = icg_error_set(&err, ICG_ERR_INPUT, "no output file: give -o FRAME.exr");
+    if (!st && prepass && !a.cache_out)
+        st = icg_error_set(&err, ICG_ERR_INPUT, "no shard file: give --cache-out SHARD.icc");
+    if (!st && prepass && (a.ambient.accuracy == 0 || a.render.ambient_bounces == 0))
+        st = icg_error_set(&err, ICG_ERR_INPUT, "pass 1 fills an irradiance cache: it needs -aa > 0 and -ab > 0");
+    if (!st)
+        st = icg_path_check_writable(a.preview, "--preview", &err);
     if (!st && a.scene_count == 0)
         st = icg_error_set(&err, ICG_ERR_INPUT, "no scene files given");
     if (!st)
@@ -415,7 +524,7 @@ int icg_render_command(int argc, char **argv)
         st = icg_error_set(&err, ICG_ERR_INPUT, "--cache-in (read-only) and -af (read and append) exclude each other");
     if (st) {
         free(a.scenes);
-        return fail(&err);
+        return fail(&a, &err);
     }
     icg_scene *scene = NULL;
     st = icg_scene_load(&scene, a.scenes, a.scene_count, &err);
@@ -429,12 +538,16 @@ int icg_render_command(int argc, char **argv)
     if (!st)
         st = open_cache(&a, scene, &cache, &err);
     a.render.cache = cache;
+    unsigned char *traced = NULL;
     if (!st) {
         icg_view_image_size(&a.view, a.xmax, a.ymax, a.pixel_aspect, &w, &h);
-        st = icg_render_frame(scene, &a.view, w, h, &a.render, &img, &rs, &err);
+        st = render(&a, scene, cache, w, h, &img, &rs, &traced, &err);
     }
-    if (!st)
+    if (!st && a.output)
         st = icg_image_write_exr(&img, a.output, &err);
+    if (!st && a.preview)
+        st = write_preview(&a, &img, traced, &err);
+    free(traced);
     if (!st && a.png)
         st = icg_image_write_png(&img, a.exposure, a.png, &err);
     if (!st && cache && a.cache_out)
@@ -447,5 +560,15 @@ int icg_render_command(int argc, char **argv)
     icg_cache_free(cache);
     icg_scene_free(scene);
     free(a.scenes);
-    return st ? fail(&err) : 0;
+    return st ? fail(&a, &err) : 0;
+}
+
+int icg_render_command(int argc, char **argv)
+{
+    return run(argc, argv, false);
+}
+
+int icg_prepass_command(int argc, char **argv)
+{
+    return run(argc, argv, true);
 }

@@ -1,6 +1,7 @@
 /* renderer.c: a frame as 16x16 tiles handed out to threads through an atomic
  * counter; every pixel sample has its own random stream, so the image is the
- * same whatever the number of threads. Camera rays go to Embree in packets. */
+ * same whatever the number of threads. Camera rays go to Embree in packets.
+ * Pass 1 instead hands out chunks of a pixel order and stops when told. */
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
@@ -24,6 +25,9 @@ typedef struct {
     icg_ray_counts *counts;   /* one per thread */
     icg_error *errors;        /* one per thread */
     atomic_int failed;        /* a thread failed: the others stop */
+    const icg_pixel_schedule *schedule; /* pass 1: pixels in this order, or NULL: tiles */
+    atomic_int stopped;       /* the schedule's stop rule fired */
+    atomic_uint_fast64_t pixels_done;
 } frame_job;
 
 typedef struct {
@@ -57,85 +61,122 @@ static void sample_position(int px, int py, int s, int spp, int strata, icg_rng 
     *y = 1.0 - (py + jy) / h;
 }
 
-static void render_tile(frame_job *job, int tile, int thread)
+/* All samples of pixel (px, py); false when the integrator failed. */
+static bool render_pixel(frame_job *job, int px, int py, int thread)
 {
     icg_ray_counts *counts = &job->counts[thread];
     const icg_render_options *opt = job->in->opt;
+    int spp = opt->samples_per_pixel, strata = (int)lround(sqrt((double)spp));
+    uint64_t pixel = (uint64_t)py * (uint64_t)job->width + (uint64_t)px;
+    double sum[3] = {0, 0, 0}, depth = 0, nsum[3] = {0, 0, 0}, asum[3] = {0, 0, 0};
+    for (int s0 = 0; s0 < spp; s0 += ICG_PACKET) {
+        int n = spp - s0 < ICG_PACKET ? spp - s0 : ICG_PACKET;
+        icg_path paths[ICG_PACKET];
+        float org[ICG_PACKET][3], dir[ICG_PACKET][3];
+        for (int i = 0; i < n; i++) {
+            paths[i].counts = counts;
+            paths[i].err = &job->errors[thread];
+            paths[i].failed = false;
+            icg_rng_seed_sample(&paths[i].rng, opt->frame ^ (opt->seed << 32), pixel, (uint64_t)(s0 + i));
+            double x, y;
+            sample_position(px, py, s0 + i, spp, strata, &paths[i].rng, job->width, job->height, &x, &y);
+            icg_view_ray(job->view, x, y, org[i], dir[i]);
+        }
+        icg_hit hits[ICG_PACKET];
+        bool found[ICG_PACKET];
+        if (n > 1)
+            icg_scene_intersect_packet(job->in->scene, n, (const float(*)[3])org, (const float(*)[3])dir, 0,
+                                       INFINITY, hits, found);
+        else
+            found[0] = icg_scene_intersect(job->in->scene, org[0], dir[0], 0, INFINITY, &hits[0]);
+        for (int i = 0; i < n; i++) {
+            float rad[3];
+            icg_first_hit first;
+            icg_integrator_camera(job->in, &paths[i], org[i], dir[i], found[i] ? &hits[i] : NULL, rad,
+                                  opt->aovs ? &first : NULL);
+            if (paths[i].failed) {
+                atomic_store(&job->failed, 1);
+                return false;
+            }
+            for (int k = 0; k < 3; k++)
+                sum[k] += isfinite(rad[k]) ? rad[k] : 0.0;
+            if (opt->aovs) {
+                depth += first.depth;
+                for (int k = 0; k < 3; k++) {
+                    nsum[k] += first.normal[k];
+                    asum[k] += first.albedo[k];
+                }
+            }
+        }
+    }
+    float *out = job->img->rgb + 3 * pixel;
+    for (int k = 0; k < 3; k++)
+        out[k] = (float)(sum[k] / spp);
+    if (job->depth)
+        job->depth[pixel] = (float)(depth / spp);
+    for (int k = 0; k < 3; k++) {
+        if (job->normal)
+            job->normal[3 * pixel + k] = (float)(nsum[k] / spp);
+        if (job->albedo)
+            job->albedo[3 * pixel + k] = (float)(asum[k] / spp);
+    }
+    return true;
+}
+
+static void render_tile(frame_job *job, int tile, int thread)
+{
     int tx = tile % job->tiles_x, ty = tile / job->tiles_x;
     int x0 = tx * TILE, y0 = ty * TILE;
     int x1 = x0 + TILE < job->width ? x0 + TILE : job->width;
     int y1 = y0 + TILE < job->height ? y0 + TILE : job->height;
-    int spp = opt->samples_per_pixel, strata = (int)lround(sqrt((double)spp));
     for (int py = y0; py < y1; py++)
-        for (int px = x0; px < x1; px++) {
-            uint64_t pixel = (uint64_t)py * (uint64_t)job->width + (uint64_t)px;
-            double sum[3] = {0, 0, 0}, depth = 0, nsum[3] = {0, 0, 0}, asum[3] = {0, 0, 0};
-            for (int s0 = 0; s0 < spp; s0 += ICG_PACKET) {
-                int n = spp - s0 < ICG_PACKET ? spp - s0 : ICG_PACKET;
-                icg_path paths[ICG_PACKET];
-                float org[ICG_PACKET][3], dir[ICG_PACKET][3];
-                for (int i = 0; i < n; i++) {
-                    paths[i].counts = counts;
-                    paths[i].err = &job->errors[thread];
-                    paths[i].failed = false;
-                    icg_rng_seed_sample(&paths[i].rng, opt->frame ^ (opt->seed << 32), pixel,
-                                        (uint64_t)(s0 + i));
-                    double x, y;
-                    sample_position(px, py, s0 + i, spp, strata, &paths[i].rng, job->width, job->height, &x, &y);
-                    icg_view_ray(job->view, x, y, org[i], dir[i]);
-                }
-                icg_hit hits[ICG_PACKET];
-                bool found[ICG_PACKET];
-                if (n > 1)
-                    icg_scene_intersect_packet(job->in->scene, n, (const float(*)[3])org, (const float(*)[3])dir,
-                                               0, INFINITY, hits, found);
-                else
-                    found[0] = icg_scene_intersect(job->in->scene, org[0], dir[0], 0, INFINITY, &hits[0]);
-                for (int i = 0; i < n; i++) {
-                    float rad[3];
-                    icg_first_hit first;
-                    icg_integrator_camera(job->in, &paths[i], org[i], dir[i], found[i] ? &hits[i] : NULL, rad,
-                                          opt->aovs ? &first : NULL);
-                    if (paths[i].failed) {
-                        atomic_store(&job->failed, 1);
-                        return;
-                    }
-                    for (int k = 0; k < 3; k++)
-                        sum[k] += isfinite(rad[k]) ? rad[k] : 0.0;
-                    if (opt->aovs) {
-                        depth += first.depth;
-                        for (int k = 0; k < 3; k++) {
-                            nsum[k] += first.normal[k];
-                            asum[k] += first.albedo[k];
-                        }
-                    }
-                }
-            }
-            float *out = job->img->rgb + 3 * pixel;
-            for (int k = 0; k < 3; k++)
-                out[k] = (float)(sum[k] / spp);
-            if (job->depth)
-                job->depth[pixel] = (float)(depth / spp);
-            for (int k = 0; k < 3; k++) {
-                if (job->normal)
-                    job->normal[3 * pixel + k] = (float)(nsum[k] / spp);
-                if (job->albedo)
-                    job->albedo[3 * pixel + k] = (float)(asum[k] / spp);
-            }
-        }
+        for (int px = x0; px < x1; px++)
+            if (!render_pixel(job, px, py, thread))
+                return;
     icg_progress_add(&job->progress, (uint64_t)(x1 - x0) * (uint64_t)(y1 - y0));
+}
+
+/* Chunk `unit` of the pixel order; then the stop rule, on the pixels done. */
+static void render_chunk(frame_job *job, int unit, int thread)
+{
+    const icg_pixel_schedule *sc = job->schedule;
+    uint32_t begin = (uint32_t)unit * sc->chunk, end = begin + sc->chunk < sc->count ? begin + sc->chunk : sc->count;
+    for (uint32_t i = begin; i < end; i++) {
+        uint32_t p = sc->order[i];
+        if (!render_pixel(job, (int)(p % (uint32_t)job->width), (int)(p / (uint32_t)job->width), thread))
+            return;
+        if (sc->traced)
+            sc->traced[p] = 1;
+    }
+    uint64_t done = atomic_fetch_add(&job->pixels_done, end - begin) + (end - begin);
+    icg_progress_add(&job->progress, end - begin);
+    if (sc->stop && sc->stop(sc->user, done))
+        atomic_store(&job->stopped, 1);
+}
+
+/* The next unit of work (tile or chunk), or -1 when there is none. */
+static int next_unit(frame_job *job)
+{
+    if (atomic_load(&job->failed) || atomic_load(&job->stopped))
+        return -1;
+    int unit = atomic_fetch_add(&job->next_tile, 1);
+    return unit < job->tile_count ? unit : -1;
+}
+
+static void render_unit(frame_job *job, int unit, int thread)
+{
+    if (job->schedule)
+        render_chunk(job, unit, thread);
+    else
+        render_tile(job, unit, thread);
 }
 
 static void *worker(void *arg)
 {
     worker_arg *w = arg;
     frame_job *job = w->job;
-    for (;;) {
-        int tile = atomic_fetch_add(&job->next_tile, 1);
-        if (tile >= job->tile_count || atomic_load(&job->failed))
-            break;
-        render_tile(job, tile, w->index);
-    }
+    for (int unit; (unit = next_unit(job)) >= 0;)
+        render_unit(job, unit, w->index);
     return NULL;
 }
 
@@ -148,6 +189,13 @@ static int core_count(void)
 icg_status icg_render_frame(const icg_scene *scene, const icg_view *view, int width, int height,
                             const icg_render_options *opt, icg_image *img, icg_render_stats *stats,
                             icg_error *err)
+{
+    return icg_render_scheduled(scene, view, width, height, opt, NULL, img, stats, err);
+}
+
+icg_status icg_render_scheduled(const icg_scene *scene, const icg_view *view, int width, int height,
+                                const icg_render_options *opt, const icg_pixel_schedule *schedule, icg_image *img,
+                                icg_render_stats *stats, icg_error *err)
 {
     double start = icg_now();
     memset(img, 0, sizeof *img);
@@ -175,6 +223,16 @@ icg_status icg_render_frame(const icg_scene *scene, const icg_view *view, int wi
     job.img = img;
     job.tiles_x = (width + TILE - 1) / TILE;
     job.tile_count = job.tiles_x * ((height + TILE - 1) / TILE);
+    job.schedule = schedule;
+    atomic_store(&job.stopped, 0);
+    atomic_store(&job.pixels_done, 0);
+    if (schedule) {
+        if (!(schedule->chunk > 0)) {
+            icg_image_free(img);
+            return icg_error_set(err, ICG_ERR_INPUT, "a pixel schedule needs chunks of at least one pixel");
+        }
+        job.tile_count = (int)((schedule->count + schedule->chunk - 1) / schedule->chunk);
+    }
     atomic_store(&job.next_tile, 0);
     int threads = opt->threads > 0 ? opt->threads : core_count();
     if (threads > job.tile_count)
@@ -192,7 +250,8 @@ icg_status icg_render_frame(const icg_scene *scene, const icg_view *view, int wi
         icg_image_free(img);
         return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
     }
-    icg_progress_start(&job.progress, "render", (uint64_t)width * (uint64_t)height, opt->quiet);
+    icg_progress_start(&job.progress, schedule ? "pass 1" : "render",
+                       schedule ? schedule->count : (uint64_t)width * (uint64_t)height, opt->quiet);
     int started = 0;
     for (int t = 1; t < threads; t++) {
         args[t] = (worker_arg){&job, t};
@@ -202,11 +261,8 @@ icg_status icg_render_frame(const icg_scene *scene, const icg_view *view, int wi
     }
     /* the calling thread works too, and draws the progress bar between tiles */
     args[0] = (worker_arg){&job, 0};
-    for (;;) {
-        int tile = atomic_fetch_add(&job.next_tile, 1);
-        if (tile >= job.tile_count || atomic_load(&job.failed))
-            break;
-        render_tile(&job, tile, 0);
+    for (int unit; (unit = next_unit(&job)) >= 0;) {
+        render_unit(&job, unit, 0);
         icg_progress_draw(&job.progress);
     }
     for (int t = 1; t <= started; t++)
@@ -222,6 +278,8 @@ icg_status icg_render_frame(const icg_scene *scene, const icg_view *view, int wi
         }
         stats->threads = started + 1;
         stats->seconds = icg_now() - start;
+        stats->pixels = schedule ? atomic_load(&job.pixels_done) : (uint64_t)width * (uint64_t)height;
+        stats->stopped = atomic_load(&job.stopped) != 0;
     }
     icg_status st_out = ICG_OK;
     if (atomic_load(&job.failed))
