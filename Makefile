@@ -8,12 +8,12 @@ CFLAGS_BASE = -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Wall -Wextra
               -Wshadow -Wstrict-prototypes -Wmissing-prototypes -pthread
 PKGS     = cglm libpng
 DEP_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null) -I/usr/include/OpenEXR -I/usr/include/Imath
-DEP_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lembree3 -lOpenEXRCore-3_1 -lImath-3_1 -lassimp -lz -lm
+DEP_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lembree3 -lOpenEXRCore-3_1 -lImath-3_1 -lassimp -lflann -lz -lm
 CFLAGS   = $(CFLAGS_BASE) $(OPT) $(SAN) $(DEP_CFLAGS) -Isrc -MMD -MP
 LDFLAGS  = $(SAN) -pthread
 VERSION  = 0.1.0
 
-MODULES  = base scene image icache render eval
+MODULES  = base scene image icache render eval merge
 LIB_SRC  = $(foreach m,$(MODULES),$(wildcard src/$(m)/*.c))
 CLI_SRC  = $(wildcard src/cli/*.c)
 LIB_OBJ  = $(LIB_SRC:%.c=$(BUILD)/%.o)
@@ -40,6 +40,7 @@ help:
 	@echo "make tsan       the concurrent cache test under ThreadSanitizer"
 	@echo "make bench      benchmarks (prints figures)"
 	@echo "make cornell    render scenes/cornell to out/cornell.exr and out/cornell.png"
+	@echo "make demo       two-pass pipeline on the corridor walk-through (240 frames) into out/demo/"
 	@echo "make scenes     generate the procedural scenes' geometry (scenes/*/generated/)"
 	@echo "make install    install to PREFIX (default /usr/local)"
 	@echo "make clean      remove build products"
@@ -109,6 +110,14 @@ cornell: all
 	    --spp 4 --direct-samples 16 --stats out/cornell.json \
 	    -o out/cornell.exr --png out/cornell.png scenes/cornell/cornell.rad
 	@echo "wrote out/cornell.exr and out/cornell.png"
+
+# The two-pass pipeline (docs/PIPELINE.md) on the corridor walk-through: 240
+# frames at 160x120, -ab 2, 8 keyframes, on this machine's job slots.
+demo: all scenes
+	@ICGRID=$(abspath $(BIN)) scripts/grid/pipeline --mode twopass --keyframes 8 --out out/demo \
+	    -x 160 -y 120 -ab 2 -aa 0.2 -ad 512 -as 128 \
+	    scenes/corridor/walk.vf scenes/corridor/corridor.rad
+	@echo "demo: frames out/demo/frames/ (previews out/demo/png/), video out/demo/walk.mp4, report out/demo/report.md"
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin

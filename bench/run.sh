@@ -13,5 +13,8 @@ echo
 echo "== bench/icache_micro: the cache with 10^6 records =="
 "$BUILD/bench/icache_micro"
 echo
+echo "== bench/merge: icgrid merge of 4 shards of 2.5 x 10^6 records =="
+"$BUILD/bench/merge"
+echo
 echo "== bench/icache: cache vs brute force vs Radiance =="
 ICGRID=${ICGRID:-$PWD/bin/icgrid} TOOLS=${TOOLS:-$PWD/$BUILD/tools} bench/icache.sh

@@ -4,6 +4,7 @@
 
 #include "eval/eval.h"
 #include "icache/icache.h"
+#include "merge/merge.h"
 #include "render/render.h"
 
 #define ICGRID_VERSION "0.1.0"
@@ -18,6 +19,7 @@ static const command commands[] = {
     {"render", icg_render_command, "render one frame of a Radiance scene to OpenEXR"},
     {"keyframes", icg_keyframes_command, "pick pass 1's keyframes of a camera path by the gamma rule"},
     {"prepass", icg_prepass_command, "pass 1: trace one keyframe in Sobol order until the cache hit ratio is reached"},
+    {"merge", icg_merge_command, "merge pass-1 cache shards into one cache, pruning redundant records"},
     {"cache", icg_cache_command, "inspect irradiance cache files: info, dump, verify"},
     {"path", icg_path_command, "make a camera path from key views; check that it misses the walls"},
     {"bfm", icg_bfm_command, "flicker of an animation: BFM, tile BFM, flicker index, plots, heat maps"},

@@ -100,16 +100,18 @@ void icg_cache_free(icg_cache *c)
 
 const icg_ambient_options *icg_cache_options(const icg_cache *c) { return &c->opt; }
 
-float icg_cache_level_accuracy(const icg_cache *c, int level)
+float icg_ambient_level_accuracy(const icg_ambient_options *opt, int level)
 {
     /* A deeper level's error reaches the image through the hemisphere
      * average of every record above it, and damped by the reflectances on
      * the way, so it may be coarser (Radiance relaxes its deeper lookups
      * too, by ray weight). Levels stay exact: no record serves another
      * level, so no bounce is counted twice. */
-    float a = c->opt.accuracy * (float)(1 + level);
-    return a < 0.5f ? a : (c->opt.accuracy > 0.5f ? c->opt.accuracy : 0.5f);
+    float a = opt->accuracy * (float)(1 + level);
+    return a < 0.5f ? a : (opt->accuracy > 0.5f ? opt->accuracy : 0.5f);
 }
+
+float icg_cache_level_accuracy(const icg_cache *c, int level) { return icg_ambient_level_accuracy(&c->opt, level); }
 uint64_t icg_cache_scene_hash(const icg_cache *c) { return c->scene_hash; }
 size_t icg_cache_count(const icg_cache *c) { return atomic_load(&((icg_cache *)c)->reserved); }
 size_t icg_cache_base_count(const icg_cache *c) { return c->base_count; }

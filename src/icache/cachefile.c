@@ -504,17 +504,25 @@ icg_status icg_cache_read(icg_cache *cache, const char *path, bool as_base, icg_
 
 /* ---- writing ---- */
 
-icg_status icg_cache_write(const icg_cache *cache, const char *path, icg_error *err)
+/* Where the writer takes its records from: a cache's chunks or an array. */
+typedef const icg_record *(*record_source)(const void *source, size_t index);
+
+static const icg_record *cache_record(const void *cache, size_t index) { return icg_cache_record(cache, index); }
+
+static const icg_record *array_record(const void *records, size_t index)
 {
-    icg_cache_header h;
-    memset(&h, 0, sizeof h);
+    return (const icg_record *)records + index;
+}
+
+/* The one writer: header, `count` records from `source`, CRC-32, to a
+ * temporary file renamed into place. */
+static icg_status write_file(const char *path, const icg_cache_header *header, size_t count, record_source get,
+                             const void *source, icg_error *err)
+{
+    icg_cache_header h = *header;
     h.version = ICC_VERSION;
     h.record_size = ICC_RECORD_SIZE;
-    size_t count = icg_cache_count(cache);
     h.record_count = count;
-    h.scene_hash = icg_cache_scene_hash(cache);
-    h.options = *icg_cache_options(cache);
-    icg_cache_bounds(cache, h.lo, h.hi);
 
     /* a file that would be refused on reading is not written */
     char why[512];
@@ -538,7 +546,7 @@ icg_status icg_cache_write(const icg_cache *cache, const char *path, icg_error *
     for (size_t i = 0; i < count;) {
         size_t n = count - i < ICC_CHUNK_RECORDS ? count - i : ICC_CHUNK_RECORDS;
         for (size_t j = 0; j < n; j++) {
-            const icg_record *r = icg_cache_record(cache, i + j);
+            const icg_record *r = get(source, i + j);
             if (!r || record_values_bad(r, h.options.bounces, why, sizeof why)) {
                 icg_atomic_abort(&af);
                 free(chunk);
@@ -564,4 +572,20 @@ write_failed:;
     icg_atomic_abort(&af);
     free(chunk);
     return icg_error_set(err, ICG_ERR_IO, "%s: write failed: %s", path, strerror(e));
+}
+
+icg_status icg_cache_file_save(const char *path, const icg_cache_header *header, const icg_record *records,
+                               size_t count, icg_error *err)
+{
+    return write_file(path, header, count, array_record, records, err);
+}
+
+icg_status icg_cache_write(const icg_cache *cache, const char *path, icg_error *err)
+{
+    icg_cache_header h;
+    memset(&h, 0, sizeof h);
+    h.scene_hash = icg_cache_scene_hash(cache);
+    h.options = *icg_cache_options(cache);
+    icg_cache_bounds(cache, h.lo, h.hi);
+    return write_file(path, &h, icg_cache_count(cache), cache_record, cache, err);
 }

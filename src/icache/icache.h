@@ -44,6 +44,10 @@ void icg_ambient_options_default(icg_ambient_options *opt);
 bool icg_ambient_options_differ(const icg_ambient_options *a, const icg_ambient_options *b,
                                 const char *name_a, const char *name_b, char *why, size_t size);
 
+/* The accuracy of a bounce level: -aa at level 0, (1 + level) x -aa deeper,
+ * at most 0.5 (or -aa itself when that is larger). */
+float icg_ambient_level_accuracy(const icg_ambient_options *opt, int level);
+
 /* ---- the cache ---- */
 
 typedef struct icg_cache icg_cache;
@@ -63,7 +67,7 @@ void icg_cache_free(icg_cache *cache);
 const icg_ambient_options *icg_cache_options(const icg_cache *cache);
 uint64_t icg_cache_scene_hash(const icg_cache *cache);
 void icg_cache_bounds(const icg_cache *cache, float lo[3], float hi[3]);
-/* The accuracy of a level: -aa at level 0, (1 + level) x -aa deeper, at most 0.5. */
+/* The accuracy of a level: icg_ambient_level_accuracy of the cache's options. */
 float icg_cache_level_accuracy(const icg_cache *cache, int level);
 /* R_min and R_max (DESIGN.md: S/ar and min(64 R_min, 0.2 S), S the bounding cube). */
 void icg_cache_radius_limits(const icg_cache *cache, float *r_min, float *r_max);
@@ -154,6 +158,13 @@ icg_status icg_cache_read_header(const char *path, bool verify, icg_cache_header
 
 /* Writes every record (base and new) to a temporary file renamed to `path`. */
 icg_status icg_cache_write(const icg_cache *cache, const char *path, icg_error *err);
+
+/* Writes `count` records in array order under a header's scene hash,
+ * options and bounds (its version, sizes and count are ignored: the file
+ * gets this icgrid's version and `count`), to a temporary file renamed to
+ * `path`. A header or record that reading would refuse is not written. */
+icg_status icg_cache_file_save(const char *path, const icg_cache_header *header, const icg_record *records,
+                               size_t count, icg_error *err);
 
 /* `icgrid cache info|dump|verify FILE`: returns the exit status. */
 int icg_cache_command(int argc, char **argv);

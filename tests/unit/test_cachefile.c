@@ -608,6 +608,35 @@ static int files_starting_with(const char *prefix)
     return found;
 }
 
+static void saving_an_array_writes_the_same_bytes_as_writing_the_cache(void **state)
+{
+    (void)state;
+    char from_cache[512], from_array[512];
+    write_good_file(from_cache, sizeof from_cache, "saved_cache.icc", 5000);
+    icg_cache_header h;
+    icg_record *recs;
+    icg_error err;
+    assert_int_equal(icg_cache_file_load(from_cache, &h, &recs, &err), ICG_OK);
+    h.record_count = 7; /* ignored: the count given wins */
+    h.version = 99;     /* ignored too */
+    path_in_dir(from_array, sizeof from_array, "saved_array.icc");
+    assert_int_equal(icg_cache_file_save(from_array, &h, recs, 5000, &err), ICG_OK);
+    size_t n1, n2;
+    unsigned char *f1 = slurp(from_cache, &n1), *f2 = slurp(from_array, &n2);
+    assert_int_equal(n1, n2);
+    assert_memory_equal(f1, f2, n1);
+    free(f1);
+    free(f2);
+
+    /* a record that reading would refuse: nothing is written, no temporary */
+    recs[4999].radius = -1;
+    path_in_dir(from_array, sizeof from_array, "saved_bad.icc");
+    assert_int_equal(icg_cache_file_save(from_array, &h, recs, 5000, &err), ICG_ERR_IO);
+    assert_non_null(strstr(err.message, "record 4999: radius -1"));
+    assert_int_equal(files_starting_with("saved_bad.icc"), 0);
+    free(recs);
+}
+
 static void writing_leaves_no_temporary_file_beside_the_cache(void **state)
 {
     (void)state;
@@ -684,6 +713,7 @@ int main(void)
         cmocka_unit_test(other_impossible_record_values_are_refused),
         cmocka_unit_test(a_cache_of_another_scene_is_refused_naming_both_hashes),
         cmocka_unit_test(a_cache_made_with_other_options_is_refused_naming_the_option),
+        cmocka_unit_test(saving_an_array_writes_the_same_bytes_as_writing_the_cache),
         cmocka_unit_test(writing_leaves_no_temporary_file_beside_the_cache),
         cmocka_unit_test(writing_where_it_cannot_fails_cleanly_and_leaves_nothing),
     };

@@ -1,0 +1,137 @@
+#!/usr/bin/env bash
+# scripts/compare.sh: the single-pass and the two-pass approach on one
+# walk-through (thesis Section 5.3): runs scripts/grid/pipeline in both modes
+# into DIR/singlepass and DIR/twopass, then plots their BFM together
+# (DIR/bfm.png) and compares time, flicker and cache reuse in DIR/report.md.
+#
+#   scripts/compare.sh [--out DIR] [pipeline options] PATH.vf SCENE...
+#
+# Every other option goes to the pipeline as it is (not --mode).  Both runs
+# are idempotent, so running the comparison again redoes only what is missing.
+# The icgrid executable is $ICGRID when set, else bin/icgrid of this checkout.
+set -euo pipefail
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+repo=$(cd "$here/.." && pwd)
+icgrid=${ICGRID:-$repo/bin/icgrid}
+pipeline=$here/grid/pipeline
+
+die() {
+    echo "compare.sh: $*" >&2
+    exit 2
+}
+
+out=out/compare
+args=()
+while (($#)); do
+    case $1 in
+        -h | --help)
+            sed -n '2,12s/^# \{0,1\}//p' "${BASH_SOURCE[0]}"
+            exit 0
+            ;;
+        --out)
+            (($# >= 2)) || die "--out needs a folder"
+            out=$2
+            shift 2
+            ;;
+        --mode)
+            die "--mode: the comparison runs both modes"
+            ;;
+        *)
+            args+=("$1")
+            shift
+            ;;
+    esac
+done
+mkdir -p "$out"
+
+t0=${EPOCHREALTIME/,/.}
+for mode in singlepass twopass; do
+    echo "== $mode"
+    "$pipeline" --mode "$mode" --out "$out/$mode" "${args[@]}"
+done
+
+echo "== comparison"
+if ! "$icgrid" bfm --series "singlepass=$out/singlepass/frames" --series "twopass=$out/twopass/frames" \
+    --csv "$out/bfm.csv" --plot "$out/bfm.png" >"$out/bfm.txt.tmp.$$" 2>"$out/bfm.log"; then
+    rm -f "$out/bfm.txt.tmp.$$"
+    echo "compare.sh: icgrid bfm failed; its log: $out/bfm.log" >&2
+    tail -n 5 "$out/bfm.log" | sed 's/^/    | /' >&2
+    exit 1
+fi
+mv -f "$out/bfm.txt.tmp.$$" "$out/bfm.txt"
+
+get() { # MODE KEY: a value of the run's summary.txt
+    sed -n "s/^$2=//p" "$out/$1/summary.txt" | head -n 1
+}
+
+# The makespan to compare: the last run of that mode that did every job.
+makespan() {
+    local m
+    m=$(get "$1" makespan_full)
+    [[ -n $m ]] || m=$(get "$1" makespan)
+    printf '%s' "$m"
+}
+
+ms_single=$(makespan singlepass)
+ms_two=$(makespan twopass)
+speedup=$(awk -v a="$ms_single" -v b="$ms_two" 'BEGIN { if (b > 0) printf "%.2f", a / b; else print "-" }')
+work_single=$(get singlepass job_seconds)
+work_two=$(get twopass job_seconds)
+work_ratio=$(awk -v a="$work_single" -v b="$work_two" 'BEGIN { if (b > 0) printf "%.2f", a / b; else print "-" }')
+ratio() { # A B: A / B
+    awk -v a="$1" -v b="$2" 'BEGIN { if (b + 0 > 0) printf "%.2f", a / b; else print "-" }'
+}
+
+{
+    echo "# Single pass against two passes"
+    echo
+    echo "Written by scripts/compare.sh on $(date '+%Y-%m-%d %H:%M:%S'): the same walk-through"
+    echo "rendered with every frame's own cache (\`singlepass/\`) and from one merged cache"
+    echo "filled at keyframes (\`twopass/\`). Each folder has its own \`report.md\`."
+    echo
+    echo "| | single pass | two passes | single / two |"
+    echo "|---|---:|---:|---:|"
+    echo "| makespan (s) | $ms_single | $ms_two | **$speedup** |"
+    echo "| sum of job times (s) | $work_single | $work_two | $work_ratio |"
+    for key in bfm_mean bfm_max bfm_p95 flicker_mean flicker_p95; do
+        case $key in
+            bfm_mean) label="BFM mean" ;;
+            bfm_max) label="BFM max" ;;
+            bfm_p95) label="BFM p95" ;;
+            flicker_mean) label="flicker index mean" ;;
+            flicker_p95) label="flicker index p95" ;;
+        esac
+        a=$(get singlepass "$key")
+        b=$(get twopass "$key")
+        echo "| $label | $a | $b | $(ratio "$a" "$b") |"
+    done
+    a=$(get singlepass hit_ratio_mean)
+    b=$(get twopass hit_ratio_mean)
+    echo "| mean level-0 hit ratio | $a | $b | |"
+    echo
+    echo "Speed-up: makespan of the single pass over that of the two passes (keyframes,"
+    echo "pass 1, merge, pass 2 and evaluation all counted), each from the last run of"
+    echo "that mode that did every job. Both ran on this machine's job slots one after"
+    echo "the other."
+    for mode in singlepass twopass; do
+        if [[ $(get "$mode" jobs_run) != "$(get "$mode" jobs_total)" ]]; then
+            echo "The last $mode run found $(($(get "$mode" jobs_total) - $(get "$mode" jobs_run))) of" \
+                "$(get "$mode" jobs_total) jobs done already."
+        fi
+    done
+    echo
+    echo "BFM against frame, both series (\`bfm.png\`, per frame \`bfm.csv\`):"
+    echo
+    echo '![BFM of both approaches](bfm.png)'
+    echo
+    echo '```'
+    cat "$out/bfm.txt"
+    echo '```'
+} >"$out/report.md.tmp.$$"
+mv -f "$out/report.md.tmp.$$" "$out/report.md"
+
+t1=${EPOCHREALTIME/,/.}
+echo "compare.sh: done in $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }') s;" \
+    "speed-up $speedup (makespan $ms_single s single, $ms_two s two-pass)," \
+    "BFM mean $(get singlepass bfm_mean) against $(get twopass bfm_mean); report: $out/report.md"
