@@ -23,6 +23,7 @@ die() {
 
 out=out/compare
 args=()
+region=()
 while (($#)); do
     case $1 in
         -h | --help)
@@ -36,6 +37,12 @@ while (($#)); do
             ;;
         --mode)
             die "--mode: the comparison runs both modes"
+            ;;
+        --bfm-region)
+            (($# >= 5)) || die "--bfm-region needs four numbers: X0 Y0 X1 Y1"
+            region=(--region "$2" "$3" "$4" "$5")
+            args+=("${@:1:5}")
+            shift 5
             ;;
         *)
             args+=("$1")
@@ -52,7 +59,7 @@ for mode in singlepass twopass; do
 done
 
 echo "== comparison"
-if ! "$icgrid" bfm --series "singlepass=$out/singlepass/frames" --series "twopass=$out/twopass/frames" \
+if ! "$icgrid" bfm "${region[@]}" --series "singlepass=$out/singlepass/frames" --series "twopass=$out/twopass/frames" \
     --csv "$out/bfm.csv" --plot "$out/bfm.png" >"$out/bfm.txt.tmp.$$" 2>"$out/bfm.log"; then
     rm -f "$out/bfm.txt.tmp.$$"
     echo "compare.sh: icgrid bfm failed; its log: $out/bfm.log" >&2

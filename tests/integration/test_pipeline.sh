@@ -199,6 +199,14 @@ for ((k = 0; k < nframes; k++)); do
         fail "frame $k was not rendered again from the new merged cache"
 done
 
+# ---- a BFM region: only the evaluation is redone, over the region ----------
+scripts/grid/pipeline --config "$two/config" --bfm-region 0 0 16 12 >"$tmp/region.log" 2>&1 || {
+    cat "$tmp/region.log" >&2
+    fail "a rerun with --bfm-region failed"
+}
+grep -q '(0 of [0-9]* jobs run)' "$tmp/region.log" || fail "--bfm-region made jobs run again"
+grep -q 'region 0 0 16 12' "$two/bfm.txt" || fail "--bfm-region did not reach icgrid bfm"
+
 # ---- 4. errors --------------------------------------------------------------
 status=0
 scripts/grid/pipeline --mode singlepass --out "$tmp/bad" -x 32 -y 24 --jobs 2 --spp 0 "$tmp/walk.vf" "$scene" \
