@@ -1,11 +1,11 @@
 /* bfm_cmd.c: `icgrid bfm`, flicker of one or more series of frames. */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "base/atomicfile.h"
+#include "base/number.h"
 #include "base/path.h"
 #include "eval.h"
 
@@ -52,17 +52,6 @@ typedef struct {
     int count;
 } bfm_args;
 
-static int parse_int(const char *s, int *out)
-{
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (!*s || *end || errno || v < -(1L << 30) || v > (1L << 30))
-        return 0;
-    *out = (int)v;
-    return 1;
-}
-
 static icg_status parse_args(bfm_args *a, int argc, char **argv, bool *help, icg_error *err)
 {
     static const char *frames_name = "frames";
@@ -79,10 +68,7 @@ static icg_status parse_args(bfm_args *a, int argc, char **argv, bool *help, icg
         if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
             *help = true;
         } else if (!strcmp(o, "--region")) {
-            icg_region *r = &a->opt.region;
-            if (left < 4 || !parse_int(argv[i + 1], &r->x0) || !parse_int(argv[i + 2], &r->y0) ||
-                !parse_int(argv[i + 3], &r->x1) || !parse_int(argv[i + 4], &r->y1))
-                st = icg_error_set(err, ICG_ERR_INPUT, "--region needs four whole numbers: X0 Y0 X1 Y1");
+            st = icg_region_parse(argv + i + 1, left, &a->opt.region, err);
             a->opt.has_region = true;
             i += 4;
         } else if (!strcmp(o, "--index")) {
@@ -93,8 +79,10 @@ static icg_status parse_args(bfm_args *a, int argc, char **argv, bool *help, icg
         } else if (!strcmp(o, "--mask")) {
             a->opt.mask = argv[++i];
         } else if (!strcmp(o, "--tiles")) {
-            if (!parse_int(argv[++i], &a->opt.tile) || a->opt.tile < 1 || a->opt.tile > 4096)
+            long tile;
+            if (!icg_parse_long(argv[++i], 1, 4096, &tile))
                 st = icg_error_set(err, ICG_ERR_INPUT, "--tiles: '%s' is not a tile size from 1 to 4096", argv[i]);
+            a->opt.tile = (int)tile;
         } else if (!strcmp(o, "--heatmap")) {
             a->heatmap = argv[++i];
         } else if (!strcmp(o, "--csv")) {

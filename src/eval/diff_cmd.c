@@ -1,10 +1,10 @@
 /* diff_cmd.c: `icgrid diff`, an image against a reference. */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/number.h"
 #include "base/path.h"
 #include "eval.h"
 
@@ -20,17 +20,6 @@ static void usage(FILE *fp)
             "  --heatmap F.png        the absolute difference per pixel as a heat map\n"
             "  --scale S              the difference shown brightest in the heat map (default: the largest)\n"
             "  -h, --help             this help\n");
-}
-
-static int parse_int(const char *s, int *out)
-{
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (!*s || *end || errno || v < -(1L << 30) || v > (1L << 30))
-        return 0;
-    *out = (int)v;
-    return 1;
 }
 
 int icg_diff_command(int argc, char **argv)
@@ -49,9 +38,7 @@ int icg_diff_command(int argc, char **argv)
             usage(stdout);
             return 0;
         } else if (!strcmp(o, "--region")) {
-            if (i + 4 >= argc || !parse_int(argv[i + 1], &region.x0) || !parse_int(argv[i + 2], &region.y0) ||
-                !parse_int(argv[i + 3], &region.x1) || !parse_int(argv[i + 4], &region.y1))
-                st = icg_error_set(&err, ICG_ERR_INPUT, "--region needs four whole numbers: X0 Y0 X1 Y1");
+            st = icg_region_parse(argv + i + 1, argc - i - 1, &region, &err);
             has_region = true;
             i += 4;
         } else if ((!strcmp(o, "--heatmap") || !strcmp(o, "--scale")) && i + 1 >= argc) {
@@ -59,9 +46,7 @@ int icg_diff_command(int argc, char **argv)
         } else if (!strcmp(o, "--heatmap")) {
             heatmap = argv[++i];
         } else if (!strcmp(o, "--scale")) {
-            char *end;
-            scale = strtod(argv[++i], &end);
-            if (*end || !(scale > 0) || !isfinite(scale))
+            if (!icg_parse_double(argv[++i], &scale) || !(scale > 0))
                 st = icg_error_set(&err, ICG_ERR_INPUT, "--scale: '%s' is not a number above 0", argv[i]);
         } else if (o[0] == '-' && o[1]) {
             st = icg_error_set(&err, ICG_ERR_INPUT, "unknown option '%s' (see icgrid diff --help)", o);

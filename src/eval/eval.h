@@ -98,6 +98,10 @@ typedef struct {
 icg_status icg_image_diff(const icg_image *a, const icg_image *b, const icg_region *region, icg_diff_result *r,
                           float *abs_map, icg_error *err);
 
+/* The four whole numbers X0 Y0 X1 Y1 of --region: words[0..3], of which
+ * `count` are there. */
+icg_status icg_region_parse(char *const *words, int count, icg_region *r, icg_error *err);
+
 /* Checks a region against an image size; the message names the region. */
 icg_status icg_region_check(const icg_region *r, int width, int height, icg_error *err);
 

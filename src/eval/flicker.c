@@ -8,7 +8,18 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/number.h"
 #include "eval.h"
+
+icg_status icg_region_parse(char *const *words, int count, icg_region *r, icg_error *err)
+{
+    long v[4];
+    for (int k = 0; k < 4; k++)
+        if (k >= count || !icg_parse_long(words[k], -(1L << 30), 1L << 30, &v[k]))
+            return icg_error_set(err, ICG_ERR_INPUT, "--region needs four whole numbers: X0 Y0 X1 Y1");
+    *r = (icg_region){(int)v[0], (int)v[1], (int)v[2], (int)v[3]};
+    return ICG_OK;
+}
 
 icg_status icg_region_check(const icg_region *r, int width, int height, icg_error *err)
 {

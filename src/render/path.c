@@ -14,7 +14,7 @@ enum { VALUES = 13, STEPS = 512 }; /* vp, dir, vu, vh, vv, vs, vl; table steps p
 
 static double len3(const double *a) { return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
 
-static double angle_between(const double *a, const double *b)
+double icg_angle_between(const double a[3], const double b[3])
 {
     double c = (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) / (len3(a) * len3(b));
     return acos(c > 1 ? 1 : c < -1 ? -1 : c);
@@ -70,7 +70,7 @@ static void eval_segment(const spline *s, int seg, double u, double out[VALUES])
 static double measure(const spline *s, const double *a, const double *b)
 {
     double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    return len3(d) + s->turn_weight * angle_between(a + 3, b + 3);
+    return len3(d) + s->turn_weight * icg_angle_between(a + 3, b + 3);
 }
 
 static icg_status build_spline(spline *s, const icg_view *keys, int n, double turn_weight, icg_error *err)
@@ -86,7 +86,7 @@ static icg_status build_spline(spline *s, const icg_view *keys, int n, double tu
     for (int i = 0; i + 1 < n; i++) {
         double d[3] = {s->x[i + 2][0] - s->x[i + 1][0], s->x[i + 2][1] - s->x[i + 1][1], s->x[i + 2][2] - s->x[i + 1][2]};
         travel += len3(d);
-        double turn = angle_between(s->x[i + 1] + 3, s->x[i + 2] + 3) * 180 / M_PI;
+        double turn = icg_angle_between(s->x[i + 1] + 3, s->x[i + 2] + 3) * 180 / M_PI;
         if (turn > 150)
             return icg_error_set(err, ICG_ERR_INPUT,
                                  "key views %d and %d turn by %.0f degrees: at most 150 between two keys (add a key between them)",
@@ -183,33 +183,5 @@ icg_status icg_path_make(const icg_view *keys, int key_count, const icg_path_opt
     }
     *frames = out;
     *frame_count = n;
-    return ICG_OK;
-}
-
-icg_status icg_view_file_all(const char *path, icg_view **views, int *count, icg_error *err)
-{
-    *views = NULL;
-    *count = 0;
-    icg_view first;
-    icg_view_default(&first);
-    int n = 0;
-    icg_status st = icg_view_file(&first, path, 0, &n, err);
-    if (st)
-        return st;
-    icg_view *v = calloc((size_t)n, sizeof *v);
-    if (!v)
-        return icg_error_set(err, ICG_ERR_NOMEM, "%s: out of memory for %d views", path, n);
-    for (int i = 0; i < n && !st; i++) {
-        icg_view_default(&v[i]);
-        st = icg_view_file(&v[i], path, i, NULL, err);
-        if (!st && (st = icg_view_setup(&v[i], err)) != ICG_OK)
-            st = icg_error_prefix(err, "%s: view %d: ", path, i + 1);
-    }
-    if (st) {
-        free(v);
-        return st;
-    }
-    *views = v;
-    *count = n;
     return ICG_OK;
 }

@@ -1,11 +1,11 @@
 /* path_cmd.c: `icgrid path`, camera paths from key views, and
  * `icgrid path --check`, which finds where a path passes through geometry. */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/number.h"
 #include "base/atomicfile.h"
 #include "base/path.h"
 #include "render.h"
@@ -35,14 +35,6 @@ static int fail(icg_error *err)
 {
     fprintf(stderr, "icgrid path: %s\n", err->message);
     return icg_error_exit_code(err->status);
-}
-
-static int parse_number(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    *out = strtod(s, &end);
-    return *s && !*end && !errno && isfinite(*out);
 }
 
 static icg_status write_path(const icg_view *frames, int n, const char *out, icg_error *err)
@@ -135,7 +127,7 @@ int icg_path_command(int argc, char **argv)
             const char *val = argv[++i];
             if (!strcmp(a, "-o"))
                 out = val;
-            else if (!parse_number(val, &v))
+            else if (!icg_parse_double(val, &v))
                 st = icg_error_set(&err, ICG_ERR_INPUT, "%s: '%s' is not a number", a, val);
             else if (!strcmp(a, "--frames") && (v < 2 || v > 1e6 || v != floor(v)))
                 st = icg_error_set(&err, ICG_ERR_INPUT, "--frames: '%s' is not a whole number from 2 to 10^6", val);

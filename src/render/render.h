@@ -36,6 +36,10 @@ int icg_view_option(icg_view *v, int argc, char **argv, int *i, icg_error *err, 
  * `frame_count` receives the number of views in the file when non-NULL. */
 icg_status icg_view_file(icg_view *v, const char *path, int frame, int *frame_count, icg_error *err);
 
+/* Every view of a view file (each from the defaults), set up, in one pass;
+ * *views is for the caller to free. */
+icg_status icg_view_file_all(const char *path, icg_view **views, int *count, icg_error *err);
+
 /* Checks the view and computes the derived vectors. */
 icg_status icg_view_setup(icg_view *v, icg_error *err);
 
@@ -125,16 +129,22 @@ typedef struct {
 icg_status icg_path_make(const icg_view *keys, int key_count, const icg_path_options *opt,
                          icg_view **frames, int *frame_count, icg_error *err);
 
-/* Every view of a view file, set up; *views is for the caller to free. */
-icg_status icg_view_file_all(const char *path, icg_view **views, int *count, icg_error *err);
+/* The angle between two directions (not necessarily unit), radians. */
+double icg_angle_between(const double a[3], const double b[3]);
 
 /* ---- keyframes (keyframes.c) ---- */
 
+/* What the γ rule saw, per frame i (0 at frame 0): the turn alpha_i
+ * (radians), the travel beta_i and the cumulative change C_i. */
+typedef struct {
+    double *alpha, *beta, *cumulative;   /* count values each */
+} icg_keyframe_table;
+
 /* The γ rule (DESIGN.md): n keyframes of `count` frames, in frame order, into
- * picked (room for min(n, count)); *picked_count gets how many. cumulative
- * (count values, or NULL) receives C_i. n >= count picks every frame. */
+ * picked (room for min(n, count)); *picked_count gets how many. `table` (or
+ * NULL) receives the figures. n >= count picks every frame. */
 icg_status icg_keyframes_select(const icg_view *frames, int count, int n, int *picked, int *picked_count,
-                                double *cumulative, icg_error *err);
+                                icg_keyframe_table *table, icg_error *err);
 
 /* `icgrid keyframes -n N PATH.vf`. */
 int icg_keyframes_command(int argc, char **argv);

@@ -1,7 +1,6 @@
 /* render_cmd.c: `icgrid render`, the single-frame job, and `icgrid prepass`,
  * the pass-1 job: options (Radiance's names, with long aliases), scene
  * loading, output files and statistics. */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -9,6 +8,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include "base/number.h"
 #include "base/atomicfile.h"
 #include "base/path.h"
 #include "base/progress.h"
@@ -120,25 +120,6 @@ typedef struct {
     bool help;
 } render_args;
 
-static int parse_int(const char *s, long lo, long hi, long *out)
-{
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (!*s || *end || errno || v < lo || v > hi)
-        return 0;
-    *out = v;
-    return 1;
-}
-
-static int parse_real(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    *out = strtod(s, &end);
-    return *s && !*end && !errno && isfinite(*out);
-}
-
 static icg_status parse_aovs(const char *list, unsigned *aovs, icg_error *err)
 {
     char buf[256];
@@ -169,31 +150,31 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
     long iv;
     double dv;
     if (!strcmp(n, "-x") || !strcmp(n, "-y")) {
-        if (!parse_int(v, 1, 65536, &iv))
+        if (!icg_parse_long(v, 1, 65536, &iv))
             return bad_value(err, n, v, "an image size from 1 to 65536");
         *(n[1] == 'x' ? &a->xmax : &a->ymax) = (int)iv;
     } else if (!strcmp(n, "-pa")) {
-        if (!parse_real(v, &dv) || dv < 0)
+        if (!icg_parse_double(v, &dv) || dv < 0)
             return bad_value(err, n, v, "a pixel aspect >= 0");
         a->pixel_aspect = dv;
     } else if (!strcmp(n, "-ab")) {
-        if (!parse_int(v, 0, 100, &iv))
+        if (!icg_parse_long(v, 0, 100, &iv))
             return bad_value(err, n, v, "a bounce count from 0 to 100");
         a->render.ambient_bounces = (int)iv;
     } else if (!strcmp(n, "-aa")) {
-        if (!parse_real(v, &dv) || dv < 0 || dv >= 1)
+        if (!icg_parse_double(v, &dv) || dv < 0 || dv >= 1)
             return bad_value(err, n, v, "an accuracy in [0, 1) (0 = brute force)");
         a->ambient.accuracy = (float)dv;
     } else if (!strcmp(n, "-ar")) {
-        if (!parse_int(v, 0, 1 << 24, &iv))
+        if (!icg_parse_long(v, 0, 1 << 24, &iv))
             return bad_value(err, n, v, "a resolution from 0 to 2^24");
         a->ambient.resolution = (int)iv;
     } else if (!strcmp(n, "-ad")) {
-        if (!parse_int(v, 1, 1 << 20, &iv))
+        if (!icg_parse_long(v, 1, 1 << 20, &iv))
             return bad_value(err, n, v, "a division count from 1 to 2^20");
         a->ambient.divisions = (int)iv;
     } else if (!strcmp(n, "-as")) {
-        if (!parse_int(v, 0, 1 << 20, &iv))
+        if (!icg_parse_long(v, 0, 1 << 20, &iv))
             return bad_value(err, n, v, "a super-sample count from 0 to 2^20");
         a->ambient.supersamples = (int)iv;
     } else if (!strcmp(n, "-af")) {
@@ -204,32 +185,32 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
         a->cache_out = v;
     } else if (!strcmp(n, "-av")) {
         for (int k = 0; k < 3; k++) {
-            if (!parse_real(argv[1 + k], &dv) || dv < 0)
+            if (!icg_parse_double(argv[1 + k], &dv) || dv < 0)
                 return bad_value(err, n, argv[1 + k], "a non-negative radiance");
             a->render.ambient_value[k] = (float)dv;
         }
     } else if (!strcmp(n, "-lr")) {
-        if (!parse_int(v, 0, 1000, &iv))
+        if (!icg_parse_long(v, 0, 1000, &iv))
             return bad_value(err, n, v, "a reflection count from 0 to 1000");
         a->render.max_reflections = (int)iv;
     } else if (!strcmp(n, "--spp")) {
-        if (!parse_int(v, 1, 1 << 20, &iv))
+        if (!icg_parse_long(v, 1, 1 << 20, &iv))
             return bad_value(err, n, v, "a sample count from 1 to 1048576");
         a->render.samples_per_pixel = (int)iv;
     } else if (!strcmp(n, "--direct-samples")) {
-        if (!parse_int(v, 1, 4096, &iv))
+        if (!icg_parse_long(v, 1, 4096, &iv))
             return bad_value(err, n, v, "a sample count from 1 to 4096");
         a->render.direct_samples = (int)iv;
     } else if (!strcmp(n, "-ds")) {
-        if (!parse_real(v, &dv) || dv < 0 || dv > 1)
+        if (!icg_parse_double(v, &dv) || dv < 0 || dv > 1)
             return bad_value(err, n, v, "a fraction from 0 to 1");
         a->render.source_subdivision = (float)dv;
     } else if (!strcmp(n, "--seed")) {
-        if (!parse_int(v, 0, 1L << 30, &iv))
+        if (!icg_parse_long(v, 0, 1L << 30, &iv))
             return bad_value(err, n, v, "a seed from 0 to 2^30");
         a->render.seed = (uint64_t)iv;
     } else if (!strcmp(n, "-n")) {
-        if (!parse_int(v, 1, 1024, &iv))
+        if (!icg_parse_long(v, 1, 1024, &iv))
             return bad_value(err, n, v, "a thread count from 1 to 1024");
         a->render.threads = (int)iv;
     } else if (!strcmp(n, "-o")) {
@@ -239,17 +220,17 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
     } else if (!strcmp(n, "--stats")) {
         a->stats = v;
     } else if (!strcmp(n, "--stop-ratio")) {
-        if (!parse_real(v, &dv) || dv < 0 || dv > 1e9)
+        if (!icg_parse_double(v, &dv) || dv < 0 || dv > 1e9)
             return bad_value(err, n, v, "a ratio from 0 to 10^9");
         a->stop_ratio = dv;
     } else if (!strcmp(n, "--base-rays")) {
-        if (!parse_int(v, 0, 1L << 40, &iv))
+        if (!icg_parse_long(v, 0, 1L << 40, &iv))
             return bad_value(err, n, v, "a ray count from 0");
         a->base_rays = iv;
     } else if (!strcmp(n, "--preview")) {
         a->preview = v;
     } else if (!strcmp(n, "--exposure")) {
-        if (!parse_real(v, &dv) || fabs(dv) > 64)
+        if (!icg_parse_double(v, &dv) || fabs(dv) > 64)
             return bad_value(err, n, v, "an exposure in stops from -64 to 64");
         a->exposure = dv;
     } else if (!strcmp(n, "--aov")) {
@@ -282,7 +263,7 @@ static icg_status parse_args(render_args *a, int argc, char **argv, bool prepass
     for (int i = 1; i < argc - 1; i++)
         if (!strcmp(argv[i], "--frame")) {
             long iv;
-            if (!parse_int(argv[i + 1], 0, 100000000, &iv))
+            if (!icg_parse_long(argv[i + 1], 0, 100000000, &iv))
                 return bad_value(err, "--frame", argv[i + 1], "a frame index >= 0");
             a->frame = (int)iv;
         }

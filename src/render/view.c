@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/number.h"
 #include "render.h"
 
 void icg_view_default(icg_view *v)
@@ -13,14 +14,6 @@ void icg_view_default(icg_view *v)
     v->vd[1] = 1;
     v->vu[2] = 1;
     v->vh = v->vv = 45;
-}
-
-static int parse_number(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    *out = strtod(s, &end);
-    return *s && !*end && !errno && isfinite(*out);
 }
 
 int icg_view_option(icg_view *v, int argc, char **argv, int *i, icg_error *err, icg_status *st)
@@ -64,7 +57,7 @@ int icg_view_option(icg_view *v, int argc, char **argv, int *i, icg_error *err, 
     }
     for (int k = 0; k < n; k++) {
         double x;
-        if (!parse_number(argv[*i + 1 + k], &x)) {
+        if (!icg_parse_double(argv[*i + 1 + k], &x)) {
             *st = icg_error_set(err, ICG_ERR_INPUT, "%s: '%s' is not a finite number", a, argv[*i + 1 + k]);
             return 1;
         }
@@ -89,13 +82,17 @@ static int is_view_line(char **w, int n)
                      !strcmp(w[0], "rview") || !strcmp(w[0], "rtrace") || !strcmp(w[0], "VIEW="));
 }
 
-icg_status icg_view_file(icg_view *v, const char *path, int frame, int *frame_count, icg_error *err)
+/* One pass over a view file. With all == NULL, line `frame`'s options go
+ * onto *v (and, with frame_count, the rest is only counted); with all, every
+ * view goes onto a default view of its own in a growing *all array. */
+static icg_status scan_views(const char *path, int frame, icg_view *v, icg_view **all, int *frame_count,
+                             icg_error *err)
 {
     FILE *fp = fopen(path, "r");
     if (!fp)
         return icg_error_set(err, ICG_ERR_INPUT, "%s: cannot open view file: %s", path, strerror(errno));
     char line[8192];
-    int index = 0, lineno = 0, found = 0;
+    int index = 0, lineno = 0, found = 0, room = 0;
     icg_status st = ICG_OK;
     while (!st && fgets(line, sizeof line, fp)) {
         lineno++;
@@ -110,17 +107,33 @@ icg_status icg_view_file(icg_view *v, const char *path, int frame, int *frame_co
             continue;
         if (!is_view_line(words, n))
             continue;
-        if (index++ != frame)
+        icg_view *target = v;
+        if (all) {
+            if (index == room) {
+                room = room ? 2 * room : 64;
+                icg_view *grown = realloc(*all, (size_t)room * sizeof *grown);
+                if (!grown) {
+                    st = icg_error_set(err, ICG_ERR_NOMEM, "%s: out of memory for %d views", path, room);
+                    break;
+                }
+                *all = grown;
+            }
+            target = &(*all)[index];
+            icg_view_default(target);
+        } else if (index != frame) {
+            index++;
             continue;
+        }
+        index++;
         found = 1;
         for (int i = words[0][0] == '-' ? 0 : 1; i < n && !st; i++) {
             icg_status ost;
-            if (!icg_view_option(v, n, words, &i, err, &ost) && !ost)
+            if (!icg_view_option(target, n, words, &i, err, &ost) && !ost)
                 st = icg_error_set(err, ICG_ERR_INPUT, "%s:%d: '%s' is not a view option", path, lineno, words[i]);
             else if (ost)
                 st = icg_error_prefix(err, "%s:%d: ", path, lineno);
         }
-        if (!frame_count)
+        if (!all && !frame_count)
             break;
     }
     if (!st && ferror(fp))
@@ -131,8 +144,33 @@ icg_status icg_view_file(icg_view *v, const char *path, int frame, int *frame_co
     if (frame_count)
         *frame_count = index;
     if (!found)
-        return icg_error_set(err, ICG_ERR_INPUT, "%s: has %d view%s, so there is no frame %d", path, index,
-                             index == 1 ? "" : "s", frame);
+        return all ? icg_error_set(err, ICG_ERR_INPUT, "%s: has no views", path)
+                   : icg_error_set(err, ICG_ERR_INPUT, "%s: has %d view%s, so there is no frame %d", path, index,
+                                   index == 1 ? "" : "s", frame);
+    return ICG_OK;
+}
+
+icg_status icg_view_file(icg_view *v, const char *path, int frame, int *frame_count, icg_error *err)
+{
+    return scan_views(path, frame, v, NULL, frame_count, err);
+}
+
+icg_status icg_view_file_all(const char *path, icg_view **views, int *count, icg_error *err)
+{
+    *views = NULL;
+    *count = 0;
+    icg_view *all = NULL;
+    int n = 0;
+    icg_status st = scan_views(path, -1, NULL, &all, &n, err);
+    for (int i = 0; i < n && !st; i++)
+        if ((st = icg_view_setup(&all[i], err)) != ICG_OK)
+            st = icg_error_prefix(err, "%s: view %d: ", path, i + 1);
+    if (st) {
+        free(all);
+        return st;
+    }
+    *views = all;
+    *count = n;
     return ICG_OK;
 }
 

@@ -10,20 +10,8 @@ set -euo pipefail
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/icgrid-metrics.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 fail=0
-check() { # check DESCRIPTION EXPECTED_STATUS EXPECTED_TEXT command...
-    local what=$1 want=$2 text=$3 status=0
-    shift 3
-    "$@" >"$tmp/out" 2>"$tmp/err" || status=$?
-    if [[ $status -ne $want ]]; then
-        echo "FAIL $what: exit status $status, expected $want"
-        sed 's/^/  | /' "$tmp/err"
-        fail=$((fail + 1))
-    elif [[ -n $text ]] && ! grep -qF -- "$text" "$tmp/out" "$tmp/err"; then
-        echo "FAIL $what: output lacks '$text'"
-        sed 's/^/  | /' "$tmp/out" "$tmp/err"
-        fail=$((fail + 1))
-    fi
-}
+# shellcheck source=tests/integration/check.sh
+. "$(dirname "${BASH_SOURCE[0]}")/check.sh"
 is_png() {
     if [[ ! -s $1 || $(od -An -tx1 -N4 "$1" | tr -d ' \n') != 89504e47 ]]; then
         echo "FAIL $2: $1 is not a PNG file"

@@ -18,45 +18,24 @@
 
 #include <cmocka.h>
 
+#include "scratch_dir.h"
+
 #include "icache/icache.h"
 
 #define SCENE_HASH 0x0123456789abcdefULL
 #define HEADER_SIZE 100
 #define RECORD_SIZE 68
 
-static char dir[256]; /* a fresh directory per test run */
-
 static int make_dir(void **state)
 {
     (void)state;
-    snprintf(dir, sizeof dir, "/tmp/icgrid-test-cachefile-%ld-XXXXXX", (long)getpid());
-    return mkdtemp(dir) ? 0 : -1;
+    return scratch_make("cachefile");
 }
 
 static int remove_dir(void **state)
 {
     (void)state;
-    DIR *d = opendir(dir);
-    if (!d)
-        return 0;
-    struct dirent *e;
-    char path[600];
-    while ((e = readdir(d))) {
-        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."))
-            continue;
-        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-        if (rmdir(path) != 0)
-            unlink(path);
-    }
-    closedir(d);
-    rmdir(dir);
-    return 0;
-}
-
-static void path_in_dir(char *path, size_t size, const char *name)
-{
-    int n = snprintf(path, size, "%s/%s", dir, name);
-    assert_true(n > 0 && (size_t)n < size);
+    return scratch_remove();
 }
 
 static const float LO[3] = {-1, -2, -3}, HI[3] = {4, 5, 6};

@@ -17,42 +17,22 @@
 
 #include <cmocka.h>
 
+#include "scratch_dir.h"
+
 #include "merge/merge.h"
 
 #define SCENE_HASH 0x0123456789abcdefULL
 
-static char dir[256]; /* a fresh directory per test run */
-
 static int make_dir(void **state)
 {
     (void)state;
-    snprintf(dir, sizeof dir, "/tmp/icgrid-test-merge-%ld-XXXXXX", (long)getpid());
-    return mkdtemp(dir) ? 0 : -1;
+    return scratch_make("merge");
 }
 
 static int remove_dir(void **state)
 {
     (void)state;
-    DIR *d = opendir(dir);
-    if (!d)
-        return 0;
-    struct dirent *e;
-    char path[600];
-    while ((e = readdir(d))) {
-        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."))
-            continue;
-        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-        unlink(path);
-    }
-    closedir(d);
-    rmdir(dir);
-    return 0;
-}
-
-static void path_in_dir(char *path, size_t size, const char *name)
-{
-    int n = snprintf(path, size, "%s/%s", dir, name);
-    assert_true(n > 0 && (size_t)n < size);
+    return scratch_remove();
 }
 
 static const float LO[3] = {-1, -1, -1}, HI[3] = {9, 9, 9};
