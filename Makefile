@@ -107,7 +107,7 @@ bench: deps $(BIN) $(BENCH_BIN) $(TOOL_BIN)
 cornell: all
 	@mkdir -p out
 	$(BIN) render -vf scenes/cornell/default.vf -x 512 -y 512 -ab 2 -aa 0.2 -ad 1024 -as 256 \
-	    --spp 4 --direct-samples 16 --stats out/cornell.json \
+	    --spp 4 --stats out/cornell.json \
 	    -o out/cornell.exr --png out/cornell.png scenes/cornell/cornell.rad
 	@echo "wrote out/cornell.exr and out/cornell.png"
 

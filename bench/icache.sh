@@ -60,7 +60,7 @@ bench_scene() {
     done
     local ic_t=() ic_e=()
     for aa in 0.3 0.2 0.1 0.05; do
-        "$icgrid" render "${common[@]}" -aa "$aa" "${ambient[@]}" --spp 16 --direct-samples 4 \
+        "$icgrid" render "${common[@]}" -aa "$aa" "${ambient[@]}" --spp 16 \
             -o "$base.ic$aa.exr" --stats "$base.ic$aa.json" "$scene"
         local t e ratio records
         t=$(seconds "$base.ic$aa.json")
@@ -104,7 +104,7 @@ bench_scene() {
         pvalue -h -H -df -o "$base.rp$aa.hdr" > "$base.rp$aa.raw"
         re=$("$imgcmp" --clamp 1 "$base.ref.exr" "$base.rp$aa.raw" |
             awk -v n="$ref_noise" '{ e = $8 * $8 - n * n / 2; printf "%.4f\n", (e > 0 ? sqrt(e) : 0) }')
-        "$icgrid" render "${common[@]}" -n 1 -aa "$aa" "${ambient[@]}" --spp 16 --direct-samples 4 \
+        "$icgrid" render "${common[@]}" -n 1 -aa "$aa" "${ambient[@]}" --spp 16 \
             -o "$base.ic1_$aa.exr" --stats "$base.ic1_$aa.json" "$scene"
         local it ie
         it=$(seconds "$base.ic1_$aa.json")

@@ -1,6 +1,9 @@
 /* integrator: radiance along a ray, Radiance's way: emitters seen directly or
- * through pure specular events, light sources by next-event estimation, -ab
- * diffuse bounces by cosine-weighted Monte Carlo. Private to src/render/. */
+ * through pure specular events, light sources by direct lighting (direct.h),
+ * -ab diffuse bounces from the irradiance cache or by cosine-weighted Monte
+ * Carlo, both branches of glass. Every random decision at a surface point
+ * comes from a stream seeded by that point, never by the pixel or the frame,
+ * so a still scene shades the same in every frame. Private to src/render/. */
 #ifndef ICG_INTEGRATOR_H
 #define ICG_INTEGRATOR_H
 
@@ -15,10 +18,11 @@ typedef struct {
 typedef struct {
     const icg_scene *scene;
     const icg_material *materials;
+    const icg_light *lights;
+    int light_count;
     const icg_render_options *opt;
     float offset;        /* ray origin offset against self-intersection, world units */
     bool has_glass;      /* shadow rays must look through glass */
-    bool has_lights;
     icg_cache *cache;    /* irradiance cache, or NULL: brute force */
 } icg_integrator;
 
@@ -29,14 +33,16 @@ typedef struct {
     float albedo[3];
 } icg_first_hit;
 
-/* Per-thread state of one path. */
+typedef struct icg_direct_scratch icg_direct_scratch;
+
+/* State of one pixel sample's paths, on one thread. */
 typedef struct {
-    icg_rng rng;
+    icg_rng rng;         /* reseeded from each surface point that decides something (rng.h) */
     icg_ray_counts *counts;
+    icg_direct_scratch *scratch; /* the thread's working memory for direct light */
     icg_error *err;      /* where a failure (out of memory in the cache) is told */
     bool failed;
-    bool primary;        /* shading the camera ray's hit */
-    float weight;        /* product of the diffuse reflectances so far (for the cache) */
+    uint32_t pattern;    /* which fixed light positions camera-quality points use */
 } icg_path;
 
 void icg_integrator_init(icg_integrator *in, const icg_scene *scene, const icg_render_options *opt);

@@ -63,12 +63,15 @@ typedef struct {
     float ambient_value[3];     /* -av: added where the bounces run out */
     int max_reflections;        /* -lr: specular events along a path */
     int samples_per_pixel;      /* --spp: jittered (stratified when a square) */
-    int direct_samples;         /* --direct-samples: light samples at camera hits (default 1) */
-    float source_subdivision;   /* -ds: lights cut into pieces below this size/distance, each
-                                   sampled once, at every hit (Radiance -ds; default 0.5; 0 = off) */
+    /* direct light (docs/RENDERING.md, "Direct light"), Radiance's meanings */
+    float source_subdivision;   /* -ds: pieces smaller than this times their distance (0 = one) */
+    float camera_subdivision;   /* --camera-ds: the same at camera quality (seen from the camera,
+                                   directly or through mirrors and glass), up to 16 x 16 pieces */
+    float source_jitter;        /* -dj: sample offset within a piece, 0 = its centre, 1 = anywhere */
+    float source_threshold;     /* -dt: lights whose potential is below this fraction are not tested */
+    float source_certainty;     /* -dc: how many lights ahead the -dt test looks (count^dc) */
     int threads;                /* -n; 0 = every core */
-    uint64_t frame;             /* seeds the per-pixel random streams */
-    uint64_t seed;              /* --seed: another set of streams */
+    uint64_t seed;              /* --seed: another set of random streams and light positions */
     unsigned aovs;              /* ICG_AOV_* channels to add */
     icg_cache *cache;           /* irradiance cache (-aa > 0), or NULL for brute force; its
                                    -ab, -av, -lr must be the ones above */

@@ -28,7 +28,7 @@ enum { ONLY_RENDER = 1, ONLY_PREPASS = 2 };
 
 static const option_info options[] = {
     {"-vf", "--view-file", 1, "FILE", "view file, one view a line (Radiance -vf); with --frame, a camera path", 0},
-    {"--frame", NULL, 1, "K", "take view line K (0 = first) of the -vf file; also seeds the random streams", 0},
+    {"--frame", NULL, 1, "K", "take view line K (0 = first) of the -vf file", 0},
     {"-vtv", NULL, 0, "", "perspective view (the only view type supported)", 0},
     {"-vp", "--view-point", 3, "X Y Z", "view point (Radiance -vp)", 0},
     {"-vd", "--view-dir", 3, "X Y Z", "view direction (Radiance -vd)", 0},
@@ -51,9 +51,12 @@ static const option_info options[] = {
     {"-av", "--ambient-value", 3, "R G B", "radiance added where the bounces run out (Radiance -av, default 0)", 0},
     {"-lr", "--max-reflections", 1, "N", "specular events along a path (Radiance -lr, default 8)", 0},
     {"--spp", "--samples", 1, "N", "jittered samples per pixel (stratified when a square; default 1)", 0},
-    {"--direct-samples", NULL, 1, "N", "light samples at each camera hit (default 1): smoother soft shadows", 0},
-    {"-ds", "--source-subdivision", 1, "F", "cut lights into pieces smaller than F times their distance, one shadow ray each, at every hit (Radiance -ds; default 0.5, as costly as Radiance's 0.2, which skips rays by -dc; 0 = one ray)", 0},
-    {"--seed", NULL, 1, "S", "another set of random streams (default 0)", 0},
+    {"-ds", "--source-subdivision", 1, "F", "cut lights into pieces smaller than F times their distance, one shadow ray each (Radiance -ds, default 0.25; 0 = one piece)", 0},
+    {"--camera-ds", NULL, 1, "F", "the same where the camera sees the point, directly or through mirrors and glass, up to 16 x 16 pieces, at positions fixed on the light (default 0.01)", 0},
+    {"-dj", "--source-jitter", 1, "F", "sample offset in a piece: 0 its centre (rpict's look), 1 anywhere (Radiance -dj, default 1)", 0},
+    {"-dt", "--source-threshold", 1, "F", "skip the shadow rays of lights whose potential is below F of what was found (Radiance -dt, default 0.05)", 0},
+    {"-dc", "--source-certainty", 1, "F", "-dt looks count^F lights ahead (Radiance -dc, default 0.5)", 0},
+    {"--seed", NULL, 1, "S", "another set of random streams and light positions (default 0)", 0},
     {"-n", "--threads", 1, "N", "threads (default: every core); the image does not depend on it", 0},
     {"-o", "--output", 1, "FILE.exr", "output OpenEXR frame (half RGB); prepass: the pixels traced, the rest black", 0},
     {"--stop-ratio", NULL, 1, "R", "stop when level-0 cache hits reach R x misses (default 10)", ONLY_PREPASS},
@@ -197,14 +200,16 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
         if (!icg_parse_long(v, 1, 1 << 20, &iv))
             return bad_value(err, n, v, "a sample count from 1 to 1048576");
         a->render.samples_per_pixel = (int)iv;
-    } else if (!strcmp(n, "--direct-samples")) {
-        if (!icg_parse_long(v, 1, 4096, &iv))
-            return bad_value(err, n, v, "a sample count from 1 to 4096");
-        a->render.direct_samples = (int)iv;
-    } else if (!strcmp(n, "-ds")) {
+    } else if (!strcmp(n, "-ds") || !strcmp(n, "--camera-ds") || !strcmp(n, "-dj") || !strcmp(n, "-dt") ||
+               !strcmp(n, "-dc")) {
         if (!icg_parse_double(v, &dv) || dv < 0 || dv > 1)
             return bad_value(err, n, v, "a fraction from 0 to 1");
-        a->render.source_subdivision = (float)dv;
+        float *f = !strcmp(n, "-ds")          ? &a->render.source_subdivision
+                   : !strcmp(n, "--camera-ds") ? &a->render.camera_subdivision
+                   : !strcmp(n, "-dj")         ? &a->render.source_jitter
+                   : !strcmp(n, "-dt")         ? &a->render.source_threshold
+                                               : &a->render.source_certainty;
+        *f = (float)dv;
     } else if (!strcmp(n, "--seed")) {
         if (!icg_parse_long(v, 0, 1L << 30, &iv))
             return bad_value(err, n, v, "a seed from 0 to 2^30");
@@ -267,7 +272,6 @@ static icg_status parse_args(render_args *a, int argc, char **argv, bool prepass
                 return bad_value(err, "--frame", argv[i + 1], "a frame index >= 0");
             a->frame = (int)iv;
         }
-    a->render.frame = (uint64_t)a->frame;
     for (int i = 1; i < argc; i++) {
         const char *arg = argv[i];
         if (arg[0] != '-' || !arg[1]) {

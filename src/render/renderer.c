@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "base/progress.h"
+#include "direct.h"
 #include "integrator.h"
 
 #define TILE 16
@@ -24,6 +25,7 @@ typedef struct {
     icg_progress progress;
     icg_ray_counts *counts;   /* one per thread */
     icg_error *errors;        /* one per thread */
+    icg_direct_scratch **scratch; /* one per thread */
     atomic_int failed;        /* a thread failed: the others stop */
     const icg_pixel_schedule *schedule; /* pass 1: pixels in this order, or NULL: tiles */
     atomic_int stopped;       /* the schedule's stop rule fired */
@@ -41,8 +43,11 @@ void icg_render_options_default(icg_render_options *opt)
     opt->ambient_bounces = 0;
     opt->max_reflections = 8;
     opt->samples_per_pixel = 1;
-    opt->direct_samples = 1;
-    opt->source_subdivision = 0.5f;
+    opt->source_subdivision = 0.25f;
+    opt->camera_subdivision = 0.01f;
+    opt->source_jitter = 1.0f;
+    opt->source_threshold = 0.05f;
+    opt->source_certainty = 0.5f;
 }
 
 /* Image-plane position of sample s of pixel (px, py): stratified when spp is
@@ -77,7 +82,10 @@ static bool render_pixel(frame_job *job, int px, int py, int thread)
             paths[i].counts = counts;
             paths[i].err = &job->errors[thread];
             paths[i].failed = false;
-            icg_rng_seed_sample(&paths[i].rng, opt->frame ^ (opt->seed << 32), pixel, (uint64_t)(s0 + i));
+            paths[i].scratch = job->scratch[thread];
+            /* sample s of every pixel uses the same fixed light positions */
+            paths[i].pattern = (uint32_t)icg_hash_mix(opt->seed * 0x9e3779b97f4a7c15ULL + (uint64_t)(s0 + i));
+            icg_rng_seed_sample(&paths[i].rng, opt->seed, pixel, (uint64_t)(s0 + i));
             double x, y;
             sample_position(px, py, s0 + i, spp, strata, &paths[i].rng, job->width, job->height, &x, &y);
             icg_view_ray(job->view, x, y, org[i], dir[i]);
@@ -180,6 +188,15 @@ static void *worker(void *arg)
     return NULL;
 }
 
+static void free_job(frame_job *job, int threads)
+{
+    for (int t = 0; job->scratch && t < threads; t++)
+        icg_direct_scratch_free(job->scratch[t]);
+    free(job->scratch);
+    free(job->counts);
+    free(job->errors);
+}
+
 static int core_count(void)
 {
     long n = sysconf(_SC_NPROCESSORS_ONLN);
@@ -239,16 +256,21 @@ icg_status icg_render_scheduled(const icg_scene *scene, const icg_view *view, in
         threads = job.tile_count;
     job.counts = calloc((size_t)threads, sizeof *job.counts);
     job.errors = calloc((size_t)threads, sizeof *job.errors);
+    job.scratch = calloc((size_t)threads, sizeof *job.scratch);
     atomic_store(&job.failed, 0);
     pthread_t *tids = calloc((size_t)threads, sizeof *tids);
     worker_arg *args = calloc((size_t)threads, sizeof *args);
-    if (!job.counts || !job.errors || !tids || !args) {
-        free(job.counts);
-        free(job.errors);
+    st = !job.counts || !job.errors || !job.scratch || !tids || !args
+             ? icg_error_set(err, ICG_ERR_NOMEM, "out of memory")
+             : ICG_OK;
+    for (int t = 0; t < threads && !st; t++)
+        st = icg_direct_scratch_create(&job.scratch[t], in.light_count, err);
+    if (st) {
+        free_job(&job, threads);
         free(tids);
         free(args);
         icg_image_free(img);
-        return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
+        return st;
     }
     icg_progress_start(&job.progress, schedule ? "pass 1" : "render",
                        schedule ? schedule->count : (uint64_t)width * (uint64_t)height, opt->quiet);
@@ -288,8 +310,7 @@ icg_status icg_render_scheduled(const icg_scene *scene, const icg_view *view, in
                 st_out = icg_error_set(err, job.errors[t].status, "%s", job.errors[t].message);
                 icg_image_free(img);
             }
-    free(job.counts);
-    free(job.errors);
+    free_job(&job, threads);
     free(tids);
     free(args);
     return st_out;

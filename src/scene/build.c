@@ -1,4 +1,4 @@
-/* build.c: the Embree BVH over triangles and quadrics, the light table, and
+/* build.c: the Embree BVH over triangles and quadrics (after the light table), and
  * ray queries that turn Embree hits into icg_hit records. */
 #include <math.h>
 #include <stdio.h>
@@ -9,12 +9,7 @@
 #include "base/hash.h"
 #include "scene_internal.h"
 
-static bool sampled_emitter(const icg_material *m)
-{
-    return m->type == ICG_MAT_LIGHT || (m->type == ICG_MAT_GLOW && m->glow_radius != 0);
-}
-
-static void triangle_geo(const icg_scene *s, size_t t, float n[3], float *area)
+void icg_triangle_geometry(const icg_scene *s, size_t t, float n[3], float *area)
 {
     const uint32_t *v = s->triangles + 3 * t;
     const float *a = s->vertices + 3 * v[0], *b = s->vertices + 3 * v[1], *c = s->vertices + 3 * v[2];
@@ -27,89 +22,6 @@ static void triangle_geo(const icg_scene *s, size_t t, float n[3], float *area)
         *area = 0.5f * l;
     if (l > 0)
         n[0] /= l, n[1] /= l, n[2] /= l;
-}
-
-/* centroid and longest edge: what source subdivision (-ds) measures */
-static void triangle_extent(const icg_scene *s, size_t t, float centre[3], float *size)
-{
-    const uint32_t *v = s->triangles + 3 * t;
-    const float *p[3] = {s->vertices + 3 * v[0], s->vertices + 3 * v[1], s->vertices + 3 * v[2]};
-    *size = 0;
-    for (int i = 0; i < 3; i++) {
-        const float *a = p[i], *b = p[(i + 1) % 3];
-        float e = sqrtf((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) + (b[2] - a[2]) * (b[2] - a[2]));
-        *size = fmaxf(*size, e);
-    }
-    for (int k = 0; k < 3; k++)
-        centre[k] = (p[0][k] + p[1][k] + p[2][k]) / 3;
-}
-
-static void quadric_extent(const icg_quadric *q, float centre[3], float *size)
-{
-    float r = fmaxf(q->r0, q->r1);
-    bool along = q->kind == ICG_QUADRIC_CYLINDER || q->kind == ICG_QUADRIC_CONE;
-    for (int k = 0; k < 3; k++)
-        centre[k] = along ? 0.5f * (q->p0[k] + q->p1[k]) : q->p0[k];
-    *size = along ? fmaxf(2 * r, q->length) : 2 * r;
-}
-
-static icg_status build_lights(icg_scene *s, icg_error *err)
-{
-    int count = 0;
-    for (size_t t = 0; t < s->triangle_count; t++)
-        count += sampled_emitter(&s->materials[s->triangle_material[t]]);
-    for (size_t q = 0; q < s->quadric_count; q++)
-        count += sampled_emitter(&s->materials[s->quadrics[q].material]);
-    for (int d = 0; d < s->distant_count; d++)
-        count += s->materials[s->distants[d].material].type == ICG_MAT_LIGHT;
-    if (count == 0)
-        return ICG_OK;
-    s->lights = calloc((size_t)count, sizeof *s->lights);
-    s->light_cdf = calloc((size_t)count, sizeof *s->light_cdf);
-    if (!s->lights || !s->light_cdf)
-        return icg_error_set(err, ICG_ERR_NOMEM, "out of memory for %d lights", count);
-    int n = 0;
-    for (size_t t = 0; t < s->triangle_count; t++) {
-        const icg_material *m = &s->materials[s->triangle_material[t]];
-        if (!sampled_emitter(m))
-            continue;
-        float nrm[3], area;
-        triangle_geo(s, t, nrm, &area);
-        s->lights[n] = (icg_light){ICG_LIGHT_TRIANGLE, s->triangle_material[t], (int)t, area,
-                                   icg_luminance_f(m->color) * area, {0, 0, 0}, 0};
-        triangle_extent(s, t, s->lights[n].centre, &s->lights[n].size);
-        s->triangle_light[t] = n++;
-    }
-    for (size_t q = 0; q < s->quadric_count; q++) {
-        const icg_material *m = &s->materials[s->quadrics[q].material];
-        if (!sampled_emitter(m))
-            continue;
-        float area = icg_quadric_area(&s->quadrics[q]);
-        s->lights[n] = (icg_light){ICG_LIGHT_QUADRIC, s->quadrics[q].material, (int)q, area,
-                                   icg_luminance_f(m->color) * area, {0, 0, 0}, 0};
-        quadric_extent(&s->quadrics[q], s->lights[n].centre, &s->lights[n].size);
-        s->quadric_light[q] = n++;
-    }
-    /* distant sources are weighted by the power they deliver to a unit area
-     * facing them; with bounded emitters in the same scene this keeps the
-     * scales comparable for typical scenes of a few metres */
-    for (int d = 0; d < s->distant_count; d++) {
-        const icg_material *m = &s->materials[s->distants[d].material];
-        if (m->type != ICG_MAT_LIGHT)
-            continue;
-        float omega = s->distants[d].solid_angle;
-        s->lights[n++] = (icg_light){ICG_LIGHT_DISTANT, s->distants[d].material, d, omega,
-                                     icg_luminance_f(m->color) * omega, {0, 0, 0},
-                                     2 * acosf(s->distants[d].cos_half_angle)};
-    }
-    s->light_count = n;
-    double sum = 0;
-    for (int i = 0; i < n; i++) {
-        /* an emitter of zero power still gets a tiny weight, so its pdf is never zero */
-        sum += fmax(s->lights[i].power, 1e-30);
-        s->light_cdf[i] = (float)sum;
-    }
-    return ICG_OK;
 }
 
 static icg_status embree_error(RTCDevice dev, const char *what, icg_error *err)
@@ -139,7 +51,7 @@ icg_status icg_scene_build(icg_scene *s, icg_error *err)
     if (s->vertex_count == 0 && s->quadric_count == 0)
         for (int k = 0; k < 3; k++)
             s->lo[k] = s->hi[k] = 0;
-    icg_status st = build_lights(s, err);
+    icg_status st = icg_scene_build_lights(s, err);
     if (st)
         return st;
 
@@ -198,7 +110,7 @@ static void fill_hit(const icg_scene *s, const float org[3], const float dir[3],
     hit->geom_id = geom;
     hit->prim_id = prim;
     if (geom == s->triangle_geom) {
-        triangle_geo(s, prim, hit->geo_normal, NULL);
+        icg_triangle_geometry(s, prim, hit->geo_normal, NULL);
         hit->material = s->triangle_material[prim];
         hit->light = s->triangle_light[prim];
         memcpy(hit->shading_normal, hit->geo_normal, sizeof hit->geo_normal);

@@ -1,77 +1,114 @@
-/* lights.c: next-event estimation support: choosing a light by power,
- * sampling a point (or direction) on it, and what escaping rays see. */
+/* lights.c: what direct lighting needs of a light: how to cut it into pieces
+ * for a shading point (Radiance's -ds), a point in a piece, and what rays
+ * that escape the scene see. The closed-form irradiance is light_form.c. */
 #include <math.h>
 #include <string.h>
 
 #include "base/onb.h"
 #include "scene_internal.h"
 
-static int select_light(const icg_scene *s, float u)
+static float length3(const float d[3]) { return sqrtf(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]); }
+
+/* Distance from pos to the nearest point of a planar light's parallelogram
+ * (for a triangle, of the parallelogram it is half of: never farther). */
+static float planar_distance(const icg_light *l, const float pos[3])
 {
-    float total = s->light_cdf[s->light_count - 1];
-    float target = u * total;
-    int lo = 0, hi = s->light_count - 1;
-    while (lo < hi) { /* first entry whose cumulative power exceeds target */
-        int mid = (lo + hi) / 2;
-        if (s->light_cdf[mid] > target)
-            hi = mid;
-        else
-            lo = mid + 1;
+    float d[3] = {pos[0] - l->corner[0], pos[1] - l->corner[1], pos[2] - l->corner[2]};
+    float uu = 0, vv = 0, uv = 0, du = 0, dv = 0;
+    for (int k = 0; k < 3; k++) {
+        uu += l->side_u[k] * l->side_u[k], vv += l->side_v[k] * l->side_v[k], uv += l->side_u[k] * l->side_v[k];
+        du += d[k] * l->side_u[k], dv += d[k] * l->side_v[k];
     }
-    return lo;
+    /* the nearest point of the plane, then clamped into the sides' range */
+    float det = uu * vv - uv * uv;
+    float s = det > 0 ? (du * vv - dv * uv) / det : 0, t = det > 0 ? (dv * uu - du * uv) / det : 0;
+    s = fminf(fmaxf(s, 0), 1), t = fminf(fmaxf(t, 0), 1);
+    float e[3];
+    for (int k = 0; k < 3; k++)
+        e[k] = d[k] - s * l->side_u[k] - t * l->side_v[k];
+    return length3(e);
 }
 
-static float light_probability(const icg_scene *s, int i)
+/* A sphere light seen from outside: sampled as the cone it fills. */
+static bool sphere_cone(const icg_scene *s, const icg_light *l, const float pos[3], float *dist, float *sin_a)
 {
-    float prev = i ? s->light_cdf[i - 1] : 0.0f;
-    return (s->light_cdf[i] - prev) / s->light_cdf[s->light_count - 1];
-}
-
-static void cone_direction(const float axis[3], float cos_max, float u1, float u2, float out[3])
-{
-    float cos_t = 1.0f - u1 * (1.0f - cos_max), sin_t = sqrtf(fmaxf(0.0f, 1.0f - cos_t * cos_t));
-    float phi = 2.0f * (float)M_PI * u2;
-    icg_onb_to_world(axis, sin_t * cosf(phi), sin_t * sinf(phi), cos_t, out);
-}
-
-bool icg_scene_sample_light(const icg_scene *s, const float pos[3], float u_select, float u1, float u2,
-                            icg_light_sample *ls)
-{
-    if (s->light_count == 0)
+    if (l->kind != ICG_LIGHT_QUADRIC)
         return false;
-    int i = select_light(s, u_select);
-    const icg_light *l = &s->lights[i];
-    const icg_material *m = &s->materials[l->material];
-    float p_select = light_probability(s, i);
-    memset(ls, 0, sizeof *ls);
-    ls->light = i;
+    const icg_quadric *q = &s->quadrics[l->index];
+    if (q->kind != ICG_QUADRIC_SPHERE || q->inward)
+        return false;
+    float d[3] = {q->p0[0] - pos[0], q->p0[1] - pos[1], q->p0[2] - pos[2]};
+    *dist = length3(d);
+    if (!(*dist > 1.0001f * q->r0))
+        return false;
+    *sin_a = q->r0 / *dist;
+    return true;
+}
+
+static int pieces_for(float ratio, float ds, int max_side)
+{
+    float k = ceilf(ratio / ds);
+    return !(k >= 1) ? 1 : k > (float)max_side ? max_side : (int)k;
+}
+
+void icg_light_pieces(const icg_scene *s, int light, const float pos[3], float ds, int max_side, int *ku, int *kv)
+{
+    *ku = *kv = 1;
+    if (!(ds > 0) || max_side <= 1)
+        return;
+    const icg_light *l = &s->lights[light];
+    float ratio_u, ratio_v, dist, sin_a;
     if (l->kind == ICG_LIGHT_DISTANT) {
-        const icg_distant *d = &s->distants[l->index];
-        cone_direction(d->dir, d->cos_half_angle, u1, u2, ls->dir);
-        ls->distance = INFINITY;
-        ls->pdf_solid_angle = p_select / d->solid_angle;
-        memcpy(ls->radiance, m->color, sizeof ls->radiance);
-        return true;
-    }
-    if (l->kind == ICG_LIGHT_TRIANGLE) {
-        const uint32_t *v = s->triangles + 3 * l->index;
-        const float *a = s->vertices + 3 * v[0], *b = s->vertices + 3 * v[1], *c = s->vertices + 3 * v[2];
-        float su = sqrtf(u1), ba = 1 - su, bb = u2 * su, bc = 1 - ba - bb;
-        float e1[3], e2[3];
-        for (int k = 0; k < 3; k++) {
-            ls->pos[k] = ba * a[k] + bb * b[k] + bc * c[k];
-            e1[k] = b[k] - a[k];
-            e2[k] = c[k] - a[k];
-        }
-        float n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-        float nl = sqrtf(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-        if (!(nl > 0))
-            return false;
-        for (int k = 0; k < 3; k++)
-            ls->normal[k] = n[k] / nl;
+        ratio_u = ratio_v = l->size;
+    } else if (l->kind == ICG_LIGHT_TRIANGLE || l->kind == ICG_LIGHT_PARALLELOGRAM) {
+        /* each side over the distance to the light's nearest point */
+        dist = fmaxf(planar_distance(l, pos), 1e-6f * l->size);
+        ratio_u = length3(l->side_u) / dist;
+        ratio_v = length3(l->side_v) / dist;
+    } else if (sphere_cone(s, l, pos, &dist, &sin_a)) {
+        ratio_u = ratio_v = 2 * asinf(sin_a);
     } else {
-        icg_quadric_sample(&s->quadrics[l->index], u1, u2, ls->pos, ls->normal);
+        float d[3] = {l->centre[0] - pos[0], l->centre[1] - pos[1], l->centre[2] - pos[2]};
+        dist = length3(d);
+        ratio_u = ratio_v = dist > 0.5f * l->size ? l->size / dist : 2.0f; /* on or in it: as from its edge */
     }
+    *ku = pieces_for(ratio_u, ds, max_side);
+    *kv = pieces_for(ratio_v, ds, max_side);
+}
+
+/* Shirley and Chiu's concentric map of the unit square onto the unit disc:
+ * it keeps areas, so equal pieces of the square are equal pieces of the disc,
+ * and compact ones. */
+static void concentric_disc(float s, float t, float *x, float *y)
+{
+    float a = 2 * s - 1, b = 2 * t - 1, r, phi;
+    if (a == 0 && b == 0) {
+        *x = *y = 0;
+        return;
+    }
+    const float quarter = (float)M_PI / 4;
+    if (fabsf(a) > fabsf(b))
+        r = a, phi = quarter * (b / a);
+    else
+        r = b, phi = 2 * quarter - quarter * (a / b);
+    *x = r * cosf(phi), *y = r * sinf(phi);
+}
+
+/* A direction in the cone around `axis` of half-angle acos(cos_max), at
+ * (s, t) of the unit square; equal areas of the square are equal solid angles. */
+static void cone_direction(const float axis[3], float cos_max, float s, float t, float dir[3])
+{
+    float x, y;
+    concentric_disc(s, t, &x, &y);
+    float r2 = x * x + y * y;
+    float cos_t = 1 - r2 * (1 - cos_max), sin_t = sqrtf(fmaxf(0, 1 - cos_t * cos_t));
+    float scale = r2 > 0 ? sin_t / sqrtf(r2) : 0;
+    icg_onb_to_world(axis, x * scale, y * scale, cos_t, dir);
+}
+
+/* From pos towards ls->pos, with the pdf of uniform area sampling. */
+static bool towards_area_point(const float pos[3], const float normal[3], float area, icg_light_sample *ls)
+{
     float d[3] = {ls->pos[0] - pos[0], ls->pos[1] - pos[1], ls->pos[2] - pos[2]};
     float dist2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     if (!(dist2 > 0))
@@ -80,29 +117,53 @@ bool icg_scene_sample_light(const icg_scene *s, const float pos[3], float u_sele
     for (int k = 0; k < 3; k++)
         ls->dir[k] = d[k] / ls->distance;
     /* the emitting side is the side the normal points to */
-    float cos_light = -(ls->dir[0] * ls->normal[0] + ls->dir[1] * ls->normal[1] + ls->dir[2] * ls->normal[2]);
+    float cos_light = -(ls->dir[0] * normal[0] + ls->dir[1] * normal[1] + ls->dir[2] * normal[2]);
     if (cos_light <= 1e-7f)
         return false;
-    ls->pdf_solid_angle = p_select * dist2 / (l->area * cos_light);
-    memcpy(ls->radiance, m->color, sizeof ls->radiance);
+    ls->pdf_solid_angle = dist2 / (area * cos_light);
     return true;
 }
 
-int icg_scene_light_pieces(const icg_scene *s, const float pos[3], float u_select, float ds)
+bool icg_light_sample_piece(const icg_scene *s, int light, const float pos[3], int ku, int kv, int iu, int iv,
+                            float ju, float jv, icg_light_sample *ls)
 {
-    if (s->light_count == 0 || !(ds > 0))
-        return 1;
-    const icg_light *l = &s->lights[select_light(s, u_select)];
-    float ratio; /* the light's size over its distance (distant: its angle) */
+    const icg_light *l = &s->lights[light];
+    float u = ((float)iu + ju) / (float)ku, v = ((float)iv + jv) / (float)kv;
+    memset(ls, 0, sizeof *ls);
+    memcpy(ls->radiance, s->materials[l->material].color, sizeof ls->radiance);
+    float dist, sin_a;
     if (l->kind == ICG_LIGHT_DISTANT) {
-        ratio = l->size;
-    } else {
-        float d[3] = {l->centre[0] - pos[0], l->centre[1] - pos[1], l->centre[2] - pos[2]};
-        float dist = sqrtf(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        ratio = dist > 0.5f * l->size ? l->size / dist : 2.0f; /* on or in the light: as seen from its edge */
+        const icg_distant *d = &s->distants[l->index];
+        cone_direction(d->dir, d->cos_half_angle, u, v, ls->dir);
+        ls->distance = INFINITY;
+        ls->pdf_solid_angle = 1 / d->solid_angle;
+        return true;
     }
-    float pieces = ceilf(ratio / ds);
-    return pieces < 1 ? 1 : pieces > ICG_MAX_LIGHT_PIECES ? ICG_MAX_LIGHT_PIECES : (int)pieces;
+    if (l->kind == ICG_LIGHT_TRIANGLE || l->kind == ICG_LIGHT_PARALLELOGRAM) {
+        if (l->kind == ICG_LIGHT_TRIANGLE && u + v > 1) /* fold the far half of the parallelogram back */
+            u = 1 - u, v = 1 - v;
+        for (int k = 0; k < 3; k++)
+            ls->pos[k] = l->corner[k] + u * l->side_u[k] + v * l->side_v[k];
+        return towards_area_point(pos, l->normal, l->area, ls);
+    }
+    const icg_quadric *q = &s->quadrics[l->index];
+    if (sphere_cone(s, l, pos, &dist, &sin_a)) {
+        float axis[3], cos_max = sqrtf(fmaxf(0, 1 - sin_a * sin_a));
+        for (int k = 0; k < 3; k++)
+            axis[k] = (q->p0[k] - pos[k]) / dist;
+        cone_direction(axis, cos_max, u, v, ls->dir);
+        /* the near intersection with the sphere */
+        float along = dist * (ls->dir[0] * axis[0] + ls->dir[1] * axis[1] + ls->dir[2] * axis[2]);
+        float half = sqrtf(fmaxf(0, q->r0 * q->r0 - (dist * dist - along * along)));
+        ls->distance = along - half;
+        for (int k = 0; k < 3; k++)
+            ls->pos[k] = pos[k] + ls->distance * ls->dir[k];
+        ls->pdf_solid_angle = 1 / (2 * (float)M_PI * (1 - cos_max));
+        return ls->distance > 0 && cos_max < 1;
+    }
+    float normal[3];
+    icg_quadric_sample(q, u, v, ls->pos, normal);
+    return towards_area_point(pos, normal, l->area, ls);
 }
 
 void icg_scene_background(const icg_scene *s, const float dir[3], bool count_sampled, float radiance[3])

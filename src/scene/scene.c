@@ -172,7 +172,6 @@ void icg_scene_free(icg_scene *s)
     free(s->quadric_light);
     free(s->distants);
     free(s->lights);
-    free(s->light_cdf);
     free(s);
 }
 
@@ -199,10 +198,6 @@ size_t icg_scene_quadric_count(const icg_scene *s) { return s->quadric_count; }
 uint64_t icg_scene_hash(const icg_scene *s) { return s->hash; }
 void *icg_scene_embree(const icg_scene *s) { return s->rtc; }
 
-float icg_scene_light_power(const icg_scene *s)
-{
-    return s->light_count ? s->light_cdf[s->light_count - 1] : 0.0f;
-}
 
 void icg_scene_bounds(const icg_scene *s, float lo[3], float hi[3])
 {

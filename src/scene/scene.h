@@ -48,21 +48,26 @@ typedef struct {
 } icg_quadric;
 
 typedef enum {
-    ICG_LIGHT_TRIANGLE,  /* one triangle of an emitting surface */
-    ICG_LIGHT_QUADRIC,   /* an emitting sphere, ring, cylinder or cone */
-    ICG_LIGHT_DISTANT    /* a `source`: a cone of directions at infinity */
+    ICG_LIGHT_TRIANGLE,      /* one emitting triangle */
+    ICG_LIGHT_PARALLELOGRAM, /* two emitting triangles that make a parallelogram (a rectangular lamp) */
+    ICG_LIGHT_QUADRIC,       /* an emitting sphere, ring, cylinder or cone */
+    ICG_LIGHT_DISTANT        /* a `source`: a cone of directions at infinity */
 } icg_light_kind;
 
 typedef struct {
     icg_light_kind kind;
     int material;
-    int index;           /* triangle index, quadric index or distant index */
-    float area;          /* m^2 (triangle, quadric); solid angle in sr (distant) */
-    float power;         /* selection weight: luminance of radiance times area */
+    int index;           /* (first) triangle index, quadric index or distant index */
+    float area;          /* m^2 (planar, quadric); solid angle in sr (distant) */
     float centre[3];     /* middle of the emitter (distant: unused) */
     float size;          /* largest extent in m; distant: angular diameter in radians */
+    /* planar lights: a corner and the two sides from it; a parallelogram is
+     * corner + s side_u + t side_v for s, t in [0, 1], a triangle the half of
+     * it with s + t <= 1 (the corner is the one opposite the longest edge, so
+     * the sides are the two shortest) */
+    float corner[3], side_u[3], side_v[3];
+    float normal[3];     /* planar: unit normal of the emitting side */
 } icg_light;
-
 typedef struct {
     float dir[3];        /* unit world direction towards the source */
     float cos_half_angle;/* cosine of half the angular diameter */
@@ -107,9 +112,6 @@ size_t icg_scene_quadric_count(const icg_scene *scene);
 void icg_scene_bounds(const icg_scene *scene, float lo[3], float hi[3]);
 /* 64-bit hash of every input file's bytes, in order (for cache headers). */
 uint64_t icg_scene_hash(const icg_scene *scene);
-/* Total light power, for light selection. */
-float icg_scene_light_power(const icg_scene *scene);
-
 /* Closest hit along org + t*dir, t in (tnear, tfar); dir must be unit length.
  * Safe to call from many threads at once. */
 bool icg_scene_intersect(const icg_scene *scene, const float org[3], const float dir[3],
@@ -125,30 +127,41 @@ void icg_scene_intersect_packet(const icg_scene *scene, int count,
                                 const float (*org)[3], const float (*dir)[3],
                                 float tnear, float tfar, icg_hit *hits, bool *found);
 
-/* A point on a light chosen for shading point `pos`, given two uniform numbers
- * for the position and one for which light. Returns false when there are no
- * sampled lights. `pdf_area` is per unit area (triangles, quadrics) or per
- * solid angle (distant), already including the light selection probability. */
+/* Lights are sampled piece by piece (Radiance's source subdivision, -ds):
+ * seen from a shading point, a light is cut into ku x kv pieces so that each
+ * piece's size over its distance is below ds, at most max_side a side (1 x 1
+ * when ds <= 0). Planar lights are cut along their two sides, spheres and
+ * distant sources as the cone of directions they fill, other quadrics over
+ * their surface parameters. */
+#define ICG_MAX_PIECES_PER_SIDE 16
+void icg_light_pieces(const icg_scene *scene, int light, const float pos[3], float ds, int max_side,
+                      int *ku, int *kv);
+
+/* A point on light `light` for shading point `pos`: in piece (iu, iv) of a
+ * ku x kv cut, at offsets (ju, jv) in [0, 1) within the piece (0.5, 0.5 is
+ * its centre). `pdf_solid_angle` is that of sampling the whole light
+ * uniformly (by area, or by solid angle for spheres and distant sources);
+ * each piece holds 1 / (ku kv) of it. False when the point cannot send
+ * light to pos (behind the emitting side, or pos on the light). */
 typedef struct {
-    int light;
-    float pos[3];        /* point on the light (distant: pos unused) */
-    float normal[3];     /* emitting normal (distant: unused) */
+    float pos[3];        /* point on the light (distant: unused) */
     float dir[3];        /* unit direction from the shading point to the light */
     float distance;      /* to the point (distant: INFINITY) */
     float pdf_solid_angle; /* with respect to solid angle at the shading point */
-    float radiance[3];   /* emitted towards the shading point, zero when from behind */
+    float radiance[3];   /* emitted towards the shading point */
 } icg_light_sample;
 
-bool icg_scene_sample_light(const icg_scene *scene, const float pos[3], float u_select,
-                            float u1, float u2, icg_light_sample *ls);
+bool icg_light_sample_piece(const icg_scene *scene, int light, const float pos[3], int ku, int kv, int iu, int iv,
+                            float ju, float jv, icg_light_sample *ls);
 
-/* Radiance's source subdivision (-ds): into how many pieces per side the light
- * that `u_select` chooses is cut, seen from `pos`, so that each piece is
- * smaller than `ds` times its distance (1 when ds <= 0, at most
- * ICG_MAX_LIGHT_PIECES). Sampling each piece once (stratified u1, u2) takes
- * the noise out of large, near lights. */
-#define ICG_MAX_LIGHT_PIECES 8
-int icg_scene_light_pieces(const icg_scene *scene, const float pos[3], float u_select, float ds);
+/* The projected solid angle of the whole light seen from pos on a surface
+ * of unit normal `normal`, ignoring occlusion (the light's irradiance per
+ * unit radiance), in closed form: Lambert's polygon formula for planar lights
+ * (clipped at the surface's horizon), pi sin^2(a) cos(t) for spheres and
+ * distant sources wholly above the horizon. False when there is no closed
+ * form (other quadrics, cones crossing the horizon): integrate the pieces. */
+bool icg_light_projected_solid_angle(const icg_scene *scene, int light, const float pos[3], const float normal[3],
+                                     double *psa);
 
 /* Radiance arriving along a ray that escaped to infinity: glow sources, and
  * (when count_sampled) the sampled distant lights. */

@@ -38,8 +38,7 @@ struct icg_scene {
     icg_distant *distants;
     int distant_count, distant_cap;
 
-    icg_light *lights;
-    float *light_cdf;           /* cumulative power, light_count entries, last = total */
+    icg_light *lights;          /* sampled emitters (light_table.c) */
     int light_count;
 
     float lo[3], hi[3];
@@ -94,6 +93,10 @@ icg_status icg_parse_file(icg_scene *s, const char *path, const icg_xform *xf, i
 
 /* Embree BVH and the light table, after everything is added. */
 icg_status icg_scene_build(icg_scene *s, icg_error *err);
+/* The light table (light_table.c): every sampled emitter, rectangles merged. */
+icg_status icg_scene_build_lights(icg_scene *s, icg_error *err);
+/* Unit geometric normal (right-hand rule) and area of triangle t; area may be NULL. */
+void icg_triangle_geometry(const icg_scene *s, size_t t, float n[3], float *area);
 
 /* Quadric intersection and area sampling (quadric.c). */
 void icg_quadric_attach(icg_scene *s, RTCGeometry geom);

@@ -128,8 +128,10 @@ static void light_polygons_and_sources_become_sampled_lights_glow_skies_do_not(v
                            "lamp polygon l 0 0 12 0 0 0 1 0 0 1 1 0 0 1 0\n"
                            "lamp source sun 0 0 4 0 0 1 0.5\nsky source dome 0 0 4 0 0 1 180\n");
     int lights;
-    icg_scene_lights(s, &lights);
-    assert_int_equal(lights, 3); /* two triangles and the sun */
+    const icg_light *l = icg_scene_lights(s, &lights);
+    assert_int_equal(lights, 2); /* the square (its two triangles as one) and the sun */
+    assert_int_equal(l[0].kind, ICG_LIGHT_PARALLELOGRAM);
+    assert_float_equal(l[0].area, 1, 1e-6);
     /* off the sun, rays see the sky's glow; towards it, the sun hides the sky
      * and is counted only where light sampling does not count it */
     float up[3] = {0, 0, 1}, off[3] = {0.6f, 0, 0.8f}, rgb[3];
@@ -142,27 +144,88 @@ static void light_polygons_and_sources_become_sampled_lights_glow_skies_do_not(v
     icg_scene_free(s);
 }
 
-/* -ds: a light is cut so each piece's size over its distance is below ds.
- * The lamp's triangles have a longest edge of sqrt(2) and centroids 1/3 m
- * from the middle; the sun is 0.5 degrees wide. */
+/* A triangle that is not half of a parallelogram stays a triangle light,
+ * cornered opposite its longest edge, and its pieces cover it uniformly. */
+static void a_lone_triangle_is_a_light_cornered_opposite_its_longest_edge(void **state)
+{
+    (void)state;
+    icg_scene *s = load_ok("void light lamp 0 0 3 1 1 1\n"
+                           "lamp polygon t 0 0 9 0 0 1 2 0 1 0 1 1\n");
+    int lights;
+    const icg_light *l = icg_scene_lights(s, &lights);
+    assert_int_equal(lights, 1);
+    assert_int_equal(l[0].kind, ICG_LIGHT_TRIANGLE);
+    assert_float_equal(l[0].corner[0], 0, 1e-6); /* opposite the 2.24 m edge from (2,0) to (0,1) */
+    assert_float_equal(l[0].corner[1], 0, 1e-6);
+    /* 8 x 8 pieces seen from its emitting side: every point inside, their mean the centroid */
+    float above[3] = {0.5f, 0.3f, 2}, mean[3] = {0, 0, 0};
+    for (int iv = 0; iv < 8; iv++)
+        for (int iu = 0; iu < 8; iu++)
+            for (int j = 0; j < 16; j++) { /* 4 x 4 offsets in each piece */
+                icg_light_sample ls;
+                float ju = (j % 4 + 0.5f) / 4, jv = (j / 4 + 0.5f) / 4;
+                assert_true(icg_light_sample_piece(s, 0, above, 8, 8, iu, iv, ju, jv, &ls));
+                assert_true(ls.pos[0] >= -1e-6f && ls.pos[1] >= -1e-6f && ls.pos[0] / 2 + ls.pos[1] <= 1 + 1e-6f);
+                for (int k = 0; k < 3; k++)
+                    mean[k] += ls.pos[k] / 1024;
+            }
+    assert_float_equal(mean[0], 2.0 / 3, 2e-3);
+    assert_float_equal(mean[1], 1.0 / 3, 2e-3);
+    icg_scene_free(s);
+}
+
+/* -ds: a light is cut so each piece's size over its distance is below ds,
+ * side by side for planar lights (sides over the distance to the nearest
+ * point); distant sources by their angle. */
 static void source_subdivision_counts_pieces_by_size_over_distance(void **state)
 {
     (void)state;
     icg_scene *s = load_ok("void light lamp 0 0 3 1 1 1\n"
-                           "lamp polygon l 0 0 12 -.5 -.5 0 .5 -.5 0 .5 .5 0 -.5 .5 0\n"
+                           "lamp polygon l 0 0 12 -.5 -.1 0 .5 -.1 0 .5 .1 0 -.5 .1 0\n"
                            "lamp source sun 0 0 4 0 0 1 0.5\n");
-    int lights;
-    const icg_light *l = icg_scene_lights(s, &lights);
-    assert_int_equal(lights, 3);
-    assert_float_equal(l[0].size, sqrtf(2), 1e-6);
-    float far[3] = {l[0].centre[0], l[0].centre[1], 10}, near[3] = {l[0].centre[0], l[0].centre[1], 0.01f};
-    float u = 0.1f; /* chooses the first triangle (the two share the power) */
-    assert_int_equal(icg_scene_light_pieces(s, far, u, 0.2f), 1);  /* 0.141 / 0.2 */
-    assert_int_equal(icg_scene_light_pieces(s, far, u, 0.05f), 3); /* 0.141 / 0.05 = 2.8 */
-    assert_int_equal(icg_scene_light_pieces(s, far, u, 0), 1);     /* off */
-    assert_int_equal(icg_scene_light_pieces(s, near, u, 0.2f), ICG_MAX_LIGHT_PIECES);
-    assert_int_equal(icg_scene_light_pieces(s, far, 0.99f, 0.2f), 1); /* the sun: 0.0087 rad */
-    assert_int_equal(icg_scene_light_pieces(s, far, 0.99f, 0.001f), ICG_MAX_LIGHT_PIECES);
+    int lights, ku, kv;
+    icg_scene_lights(s, &lights);
+    assert_int_equal(lights, 2);
+    float far[3] = {0, 0, -10}, near[3] = {0, 0, -0.01f};
+    icg_light_pieces(s, 0, far, 0.2f, 16, &ku, &kv); /* 1 m and 0.2 m sides at 10 m */
+    assert_int_equal(ku * kv, 1);
+    icg_light_pieces(s, 0, far, 0.02f, 16, &ku, &kv); /* 0.1 / 0.02, 0.02 / 0.02 */
+    assert_int_equal(ku > kv ? ku : kv, 5);
+    assert_int_equal(ku > kv ? kv : ku, 1);
+    icg_light_pieces(s, 0, far, 0, 16, &ku, &kv); /* off */
+    assert_int_equal(ku * kv, 1);
+    icg_light_pieces(s, 0, near, 0.2f, 16, &ku, &kv); /* at 1 cm: as fine as allowed */
+    assert_int_equal(ku, 16);
+    assert_int_equal(kv, 16);
+    icg_light_pieces(s, 1, far, 0.2f, 16, &ku, &kv); /* the sun: 0.0087 rad */
+    assert_int_equal(ku * kv, 1);
+    icg_light_pieces(s, 1, far, 0.001f, 8, &ku, &kv);
+    assert_int_equal(ku, 8);
+    icg_scene_free(s);
+}
+
+/* Lambert's formula against the known form factor of a square seen from
+ * under its middle, and the horizon: a lamp half below the surface's plane
+ * gives half of it. */
+static void closed_form_irradiance_matches_the_form_factor_and_clips_at_the_horizon(void **state)
+{
+    (void)state;
+    icg_scene *s = load_ok("void light lamp 0 0 3 1 1 1\n"
+                           "lamp polygon l 0 0 12 -.5 -.5 1 -.5 .5 1 .5 .5 1 .5 -.5 1\n");
+    float p[3] = {0, 0, 0}, up[3] = {0, 0, 1}, side[3] = {1, 0, 0};
+    double psa;
+    assert_true(icg_light_projected_solid_angle(s, 0, p, up, &psa));
+    /* four corner rectangles of 0.5 x 0.5 at height 1 */
+    double x = 0.5, y = 0.5;
+    double corner = 0.5 * (x / sqrt(1 + x * x) * atan(y / sqrt(1 + x * x)) + y / sqrt(1 + y * y) * atan(x / sqrt(1 + y * y)));
+    assert_float_equal(psa, 4 * corner, 1e-6);
+    /* facing sideways, the lamp straddles the horizon: the +x half counts */
+    double half;
+    assert_true(icg_light_projected_solid_angle(s, 0, p, side, &half));
+    assert_true(half > 0 && half < 4 * corner);
+    float above[3] = {0, 0, 2}; /* behind the emitting side */
+    assert_true(icg_light_projected_solid_angle(s, 0, above, up, &psa));
+    assert_float_equal(psa, 0, 0);
     icg_scene_free(s);
 }
 
@@ -244,7 +307,9 @@ int main(void)
         cmocka_unit_test(xform_moves_rotates_and_mirrors_included_files),
         cmocka_unit_test(genbox_makes_a_closed_box_facing_out_or_in),
         cmocka_unit_test(light_polygons_and_sources_become_sampled_lights_glow_skies_do_not),
+        cmocka_unit_test(a_lone_triangle_is_a_light_cornered_opposite_its_longest_edge),
         cmocka_unit_test(source_subdivision_counts_pieces_by_size_over_distance),
+        cmocka_unit_test(closed_form_irradiance_matches_the_form_factor_and_clips_at_the_horizon),
         cmocka_unit_test(several_files_share_one_name_space),
         cmocka_unit_test(meshes_load_through_the_mesh_primitive_and_from_the_command_line),
         cmocka_unit_test(bad_input_is_reported_with_file_and_line),

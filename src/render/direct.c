@@ -1,0 +1,354 @@
+/* direct.c: see direct.h. The steps, for one surface point:
+ *
+ * 1. Every light's potential: its unoccluded contribution, from the closed
+ *    form of its irradiance (scene/light_form.c) or, where there is none,
+ *    from a few pieces.
+ * 2. Radiance's source test (-dt, -dc): lights in order of potential, the
+ *    shadow rays of the faint tail skipped once what the next ones could add
+ *    is below -dt of what has been found; the skipped ones count with the
+ *    visible fraction of those tested. Radiance keeps that fraction per
+ *    source over the whole render, which makes a pixel depend on the pixels
+ *    before it; here it is the point's own, so every frame agrees.
+ * 3. Each tested light is cut into pieces (-ds, or --camera-ds at camera
+ *    quality), a point in each, one shadow ray to each. Up to 4 x 4 pieces
+ *    spread over the light are tested first; when they all agree (all
+ *    blocked, or all equally visible) the light is taken as that, which is
+ *    what makes fine cuts affordable: only penumbrae pay for every piece.
+ * 4. The diffuse part is the closed form times the visible fraction of the
+ *    pieces (weighted by their shares), so a wholly visible light is exact;
+ *    the glossy part sums the pieces. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "base/color.h"
+#include "base/hash.h"
+#include "brdf.h"
+#include "direct.h"
+
+#define PI_F 3.14159265358979f
+#define MAX_PIECES (ICG_MAX_PIECES_PER_SIDE * ICG_MAX_PIECES_PER_SIDE)
+#define COARSE_SIDE 4       /* the first test: up to 4 x 4 pieces */
+#define MIN_TESTED 2        /* Radiance's MINSHADCNT: always test this many lights */
+#define OTHER_MAX_SIDE 8    /* pieces a side away from camera quality (64 in all, Radiance's MAXSPART) */
+
+/* One piece of a light as the point sees it. */
+typedef struct {
+    float dir[3], dist;   /* shadow ray */
+    float share;          /* cos_i / pdf / pieces: its part of the projected solid angle */
+    float spec;           /* rspec x Ward lobe x share */
+    float tr[3];          /* transmittance found by its shadow ray */
+    unsigned char state;  /* 0 not looked at, 1 geometry known, 2 traced */
+} piece;
+
+/* One light as the point sees it. */
+typedef struct {
+    int light, ku, kv;
+    double psa;           /* projected solid angle: closed form, or an estimate */
+    bool exact;           /* psa is the closed form */
+    float potential[3];   /* unoccluded contribution */
+    float brightness;     /* its luminance: the sort key */
+    float tail;           /* brightness of this and every fainter light */
+} source;
+
+struct icg_direct_scratch {
+    source *sources;
+    int capacity;
+    piece pieces[MAX_PIECES];
+};
+
+icg_status icg_direct_scratch_create(icg_direct_scratch **scratch, int light_count, icg_error *err)
+{
+    icg_direct_scratch *s = calloc(1, sizeof *s);
+    if (s && light_count > 0)
+        s->sources = calloc((size_t)light_count, sizeof *s->sources);
+    if (!s || (light_count > 0 && !s->sources)) {
+        free(s);
+        return icg_error_set(err, ICG_ERR_NOMEM, "out of memory for direct lighting of %d lights", light_count);
+    }
+    s->capacity = light_count;
+    *scratch = s;
+    return ICG_OK;
+}
+
+void icg_direct_scratch_free(icg_direct_scratch *s)
+{
+    if (!s)
+        return;
+    free(s->sources);
+    free(s);
+}
+
+static inline float dot3(const float *a, const float *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, const float org[3], const float dir[3],
+                              float dist, float tr[3])
+{
+    path->counts->shadow++;
+    tr[0] = tr[1] = tr[2] = 1;
+    if (!in->has_glass) {
+        if (icg_scene_occluded(in->scene, org, dir, 0, dist))
+            tr[0] = tr[1] = tr[2] = 0;
+        return;
+    }
+    float p[3] = {org[0], org[1], org[2]};
+    for (int pass = 0; pass < 16; pass++) {
+        icg_hit h;
+        if (!icg_scene_intersect(in->scene, p, dir, 0, dist, &h))
+            return;
+        const icg_material *m = &in->materials[h.material];
+        if (m->type != ICG_MAT_GLASS)
+            break;
+        float refl[3], t[3];
+        icg_glass_coefficients(m, fabsf(dot3(dir, h.geo_normal)), refl, t);
+        for (int k = 0; k < 3; k++)
+            tr[k] *= t[k];
+        for (int k = 0; k < 3; k++)
+            p[k] = h.pos[k] + in->offset * dir[k];
+        dist -= h.t + in->offset;
+        if (dist <= 0)
+            return;
+    }
+    tr[0] = tr[1] = tr[2] = 0;
+}
+
+/* Where in its piece a sample lies: fixed on the light at camera quality
+ * (a hash of the light, the piece and the pattern), else from the path's
+ * stream; -dj scales the offset from the piece's centre (0: the centre). */
+static void jitter(const icg_integrator *in, icg_path *path, const icg_direct_query *q, int light, int ku, int kv,
+                   int iu, int iv, float *ju, float *jv)
+{
+    float a, b;
+    if (q->fine) {
+        uint64_t h = icg_hash_mix(((uint64_t)q->pattern << 32) ^ ((uint64_t)(uint32_t)light << 8) ^
+                                  (uint64_t)(ku * 17 + kv));
+        h = icg_hash_mix(h ^ ((uint64_t)iu << 16) ^ (uint64_t)iv);
+        a = (float)(h >> 40) * (1.0f / 16777216.0f);
+        b = (float)((h >> 8) & 0xffffff) * (1.0f / 16777216.0f);
+    } else {
+        a = icg_rng_float(&path->rng);
+        b = icg_rng_float(&path->rng);
+    }
+    float dj = in->opt->source_jitter;
+    *ju = 0.5f + dj * (a - 0.5f);
+    *jv = 0.5f + dj * (b - 0.5f);
+}
+
+/* The point in piece (iu, iv) of source src, its share and its glossy weight. */
+static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_direct_query *q, const source *src,
+                           const float above[3], const icg_surface *sf, int iu, int iv, piece *pc)
+{
+    float ju, jv;
+    jitter(in, path, q, src->light, src->ku, src->kv, iu, iv, &ju, &jv);
+    icg_light_sample ls;
+    pc->state = 1;
+    pc->share = pc->spec = 0;
+    if (!icg_light_sample_piece(in->scene, src->light, above, src->ku, src->kv, iu, iv, ju, jv, &ls) ||
+        !(ls.pdf_solid_angle > 0))
+        return;
+    float cos_i = dot3(ls.dir, sf->ns);
+    if (cos_i <= 0 || dot3(ls.dir, sf->ng) <= 0)
+        return;
+    memcpy(pc->dir, ls.dir, sizeof pc->dir);
+    pc->dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - in->offset;
+    if (!(pc->dist > 0))
+        return;
+    pc->share = cos_i / ls.pdf_solid_angle / (float)(src->ku * src->kv);
+    if (sf->glossy)
+        pc->spec = sf->rspec * icg_ward(sf->wo, ls.dir, sf->ns, sf->alpha2) * pc->share;
+}
+
+static void piece_trace(const icg_integrator *in, icg_path *path, const float above[3], piece *pc)
+{
+    pc->state = 2;
+    if (pc->share > 0)
+        icg_shadow_transmittance(in, path, above, pc->dir, pc->dist, pc->tr);
+    else
+        pc->tr[0] = pc->tr[1] = pc->tr[2] = 0;
+}
+
+/* The coarse test's index along a side of k pieces: m of `count` spread evenly. */
+static int coarse_index(int m, int count, int k)
+{
+    return count == k ? m : (2 * m + 1) * k / (2 * count);
+}
+
+/* Whether the traced coarse pieces agree; *blocked tells which way, and
+ * vis their share-weighted transmittance. */
+static bool coarse_agree(const piece *pcs, const int *idx, int n, bool *blocked, float vis[3])
+{
+    int active = 0, dark = 0;
+    double sum[3] = {0, 0, 0}, weight = 0;
+    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {0, 0, 0};
+    for (int i = 0; i < n; i++) {
+        const piece *pc = &pcs[idx[i]];
+        if (!(pc->share > 0))
+            continue;
+        active++;
+        dark += pc->tr[0] == 0 && pc->tr[1] == 0 && pc->tr[2] == 0;
+        for (int k = 0; k < 3; k++) {
+            lo[k] = fminf(lo[k], pc->tr[k]);
+            hi[k] = fmaxf(hi[k], pc->tr[k]);
+            sum[k] += (double)pc->tr[k] * pc->share;
+        }
+        weight += pc->share;
+    }
+    /* too few pieces above the horizon to judge by */
+    if (active < 2)
+        return false;
+    if (dark == active) {
+        *blocked = true;
+        return true;
+    }
+    if (dark > 0)
+        return false;
+    for (int k = 0; k < 3; k++)
+        if (hi[k] - lo[k] > 0.01f * hi[k])
+            return false;
+    *blocked = false;
+    for (int k = 0; k < 3; k++)
+        vis[k] = (float)(sum[k] / weight);
+    return true;
+}
+
+/* What light src sends towards wo, with its shadows. */
+static void light_contribution(const icg_integrator *in, icg_path *path, const icg_direct_query *q,
+                               const source *src, const float above[3], const icg_surface *sf, float out[3])
+{
+    piece *pcs = path->scratch->pieces;
+    int ku = src->ku, kv = src->kv, n = ku * kv;
+    for (int i = 0; i < n; i++)
+        pcs[i].state = 0;
+    int cu = ku < COARSE_SIDE ? ku : COARSE_SIDE, cv = kv < COARSE_SIDE ? kv : COARSE_SIDE;
+    int coarse[COARSE_SIDE * COARSE_SIDE], nc = 0;
+    for (int b = 0; b < cv; b++)
+        for (int a = 0; a < cu; a++) {
+            int iu = coarse_index(a, cu, ku), iv = coarse_index(b, cv, kv), p = iv * ku + iu;
+            coarse[nc++] = p;
+            piece_geometry(in, path, q, src, above, sf, iu, iv, &pcs[p]);
+            piece_trace(in, path, above, &pcs[p]);
+        }
+    bool blocked = false;
+    float vis[3] = {1, 1, 1};
+    bool agreed = nc < n && coarse_agree(pcs, coarse, nc, &blocked, vis);
+    if (agreed && blocked)
+        return;
+    /* the rest of the pieces: geometry where it is needed, rays unless agreed */
+    bool need_geometry = !agreed || !src->exact || sf->glossy;
+    double share = 0, seen[3] = {0, 0, 0}, spec[3] = {0, 0, 0};
+    for (int p = 0; p < n; p++) {
+        piece *pc = &pcs[p];
+        if (pc->state == 0 && need_geometry)
+            piece_geometry(in, path, q, src, above, sf, p % ku, p / ku, pc);
+        if (pc->state == 0)
+            continue;
+        if (pc->state == 1 && !agreed)
+            piece_trace(in, path, above, pc);
+        const float *tr = pc->state == 2 && !agreed ? pc->tr : vis;
+        share += pc->share;
+        for (int k = 0; k < 3; k++) {
+            seen[k] += (double)pc->share * tr[k];
+            spec[k] += (double)pc->spec * tr[k];
+        }
+    }
+    const float *radiance = in->materials[in->lights[src->light].material].color;
+    for (int k = 0; k < 3; k++) {
+        /* the closed form times the visible fraction, or the pieces' own sum */
+        double diffuse_psa = src->exact ? (agreed ? src->psa * vis[k] : (share > 0 ? src->psa * seen[k] / share : 0))
+                                        : seen[k];
+        out[k] += radiance[k] * (float)(sf->diffuse[k] / PI_F * diffuse_psa + sf->spec_color[k] * spec[k]);
+    }
+}
+
+/* Step 1 for one light: its pieces and potential. False when it cannot
+ * light the point. */
+static bool source_potential(const icg_integrator *in, const icg_direct_query *q, int light,
+                             const float above[3], const icg_surface *sf, source *src)
+{
+    const icg_render_options *opt = in->opt;
+    src->light = light;
+    if (q->fine)
+        icg_light_pieces(in->scene, light, above, opt->camera_subdivision, ICG_MAX_PIECES_PER_SIDE, &src->ku,
+                         &src->kv);
+    else
+        icg_light_pieces(in->scene, light, above, opt->source_subdivision, OTHER_MAX_SIDE, &src->ku, &src->kv);
+    src->exact = icg_light_projected_solid_angle(in->scene, light, above, sf->ns, &src->psa);
+    float spec = 0;
+    if (!src->exact || sf->glossy) {
+        /* a 2 x 2 look at the light, piece centres: enough to rank it */
+        double share = 0, lobe = 0;
+        for (int i = 0; i < 4; i++) {
+            icg_light_sample ls;
+            if (!icg_light_sample_piece(in->scene, light, above, 2, 2, i % 2, i / 2, 0.5f, 0.5f, &ls) ||
+                !(ls.pdf_solid_angle > 0))
+                continue;
+            float cos_i = dot3(ls.dir, sf->ns);
+            if (cos_i <= 0)
+                continue;
+            double s = cos_i / ls.pdf_solid_angle / 4;
+            share += s;
+            if (sf->glossy)
+                lobe += sf->rspec * icg_ward(sf->wo, ls.dir, sf->ns, sf->alpha2) * s;
+        }
+        if (!src->exact)
+            src->psa = share;
+        spec = (float)lobe;
+    }
+    if (!(src->psa > 0) && !(spec > 0))
+        return false;
+    const float *radiance = in->materials[in->lights[light].material].color;
+    for (int k = 0; k < 3; k++)
+        src->potential[k] = radiance[k] * (float)(sf->diffuse[k] / PI_F * src->psa + sf->spec_color[k] * spec);
+    src->brightness = icg_luminance_f(src->potential);
+    return src->brightness > 0;
+}
+
+static int by_brightness(const void *a, const void *b)
+{
+    float x = ((const source *)a)->brightness, y = ((const source *)b)->brightness;
+    if (x != y)
+        return x > y ? -1 : 1;
+    int i = ((const source *)a)->light, j = ((const source *)b)->light; /* ties: a fixed order */
+    return (i > j) - (i < j);
+}
+
+void icg_direct_light(const icg_integrator *in, icg_path *path, const float above[3], const icg_surface *sf,
+                      const icg_direct_query *q, float out[3])
+{
+    source *srcs = path->scratch->sources;
+    int count = 0;
+    for (int l = 0; l < in->light_count; l++)
+        if (source_potential(in, q, l, above, sf, &srcs[count]))
+            count++;
+    if (count == 0)
+        return;
+    if (count > 1)
+        qsort(srcs, (size_t)count, sizeof *srcs, by_brightness);
+    float tail = 0;
+    for (int i = count - 1; i >= 0; i--)
+        srcs[i].tail = tail += srcs[i].brightness;
+    const icg_render_options *opt = in->opt;
+    int ahead = (int)(pow((double)count, opt->source_certainty) + 0.5); /* Radiance's nshadcheck */
+    float threshold = opt->source_threshold / fmaxf(q->weight, 1e-6f);
+    float found[3] = {0, 0, 0};
+    double tested_potential = 0, tested_found = 0;
+    int i = 0;
+    for (; i < count; i++) {
+        float window = i + ahead >= count ? srcs[i].tail : srcs[i].tail - srcs[i + ahead].tail;
+        if (i >= MIN_TESTED && window < threshold * icg_luminance_f(found))
+            break;
+        float c[3] = {0, 0, 0};
+        light_contribution(in, path, q, &srcs[i], above, sf, c);
+        for (int k = 0; k < 3; k++)
+            found[k] += c[k];
+        tested_potential += srcs[i].brightness;
+        tested_found += icg_luminance_f(c);
+    }
+    /* the untested tail: their potential times the visible fraction found */
+    double rate = tested_potential > 0 ? fmin(tested_found / tested_potential, 1.0) : 0.5;
+    for (; i < count; i++)
+        for (int k = 0; k < 3; k++)
+            found[k] += (float)rate * srcs[i].potential[k];
+    for (int k = 0; k < 3; k++)
+        out[k] += found[k];
+}

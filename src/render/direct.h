@@ -1,0 +1,47 @@
+/* direct: light that reaches a surface point straight from the scene's light
+ * sources, Radiance's direct() made steady (docs/RENDERING.md, "Direct
+ * light"): every light, cut into pieces (-ds), each piece's shadow ray;
+ * lights sorted by their potential and the faint ones left untested (-dt,
+ * -dc); the unoccluded irradiance in closed form times the visible fraction
+ * the rays measure. Private to src/render/. */
+#ifndef ICG_DIRECT_H
+#define ICG_DIRECT_H
+
+#include "integrator.h"
+
+/* What direct lighting needs of a plastic or metal surface. */
+typedef struct {
+    const float *ns, *ng, *wo;    /* shading normal, geometric normal, towards the viewer (unit) */
+    const float *diffuse;         /* diffuse reflectance, RGB */
+    const float *spec_color;      /* colour of the specular lobe */
+    float rspec, alpha2;          /* specular reflectance, Ward roughness^2 */
+    bool glossy;                  /* a rough lobe that light samples must evaluate */
+} icg_surface;
+
+/* How finely and how randomly. Camera quality (`fine`) is for points the
+ * camera sees directly or through mirrors and glass: finer pieces
+ * (--camera-ds) at positions fixed on each light (the pattern), so the same
+ * point gets the same light in every frame. Elsewhere the pieces follow -ds
+ * and are jittered with the path's random stream. */
+typedef struct {
+    bool fine;
+    uint32_t pattern;             /* fine: which fixed set of positions */
+    float weight;                 /* the path's weight: -dt is relative to it, as in Radiance */
+} icg_direct_query;
+
+/* Per-thread working memory. */
+typedef struct icg_direct_scratch icg_direct_scratch;
+icg_status icg_direct_scratch_create(icg_direct_scratch **scratch, int light_count, icg_error *err);
+void icg_direct_scratch_free(icg_direct_scratch *scratch);
+
+/* Adds the light reflected towards wo at `above` (the point, lifted off the
+ * surface) to out. */
+void icg_direct_light(const icg_integrator *in, icg_path *path, const float above[3], const icg_surface *sf,
+                      const icg_direct_query *q, float out[3]);
+
+/* Fraction of light that gets from org to org + dist*dir: 0 when blocked,
+ * the product of glass transmittances along the way otherwise. */
+void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, const float org[3], const float dir[3],
+                              float dist, float tr[3]);
+
+#endif
