@@ -167,10 +167,34 @@ static void piece_trace(const icg_integrator *in, icg_path *path, const float ab
         pc->tr[0] = pc->tr[1] = pc->tr[2] = 0;
 }
 
-/* The coarse test's index along a side of k pieces: m of `count` spread evenly. */
+/* The coarse test's index along a side of k pieces: m of `count` spread
+ * evenly from the first piece to the last, so the light's edges are tested. */
 static int coarse_index(int m, int count, int k)
 {
-    return count == k ? m : (2 * m + 1) * k / (2 * count);
+    return count == k ? m : (m * (k - 1) + (count - 1) / 2) / (count - 1);
+}
+
+/* Whether the light's own corners agree with what the coarse pieces found:
+ * a sliver of light between the outermost samples and the edge must not
+ * pass for shadow, nor a sliver of shadow for light. */
+static bool corners_agree(const icg_integrator *in, icg_path *path, const source *src, const float above[3],
+                          const icg_surface *sf, bool blocked)
+{
+    static const float at[4][2] = {{0.001f, 0.001f}, {0.999f, 0.001f}, {0.001f, 0.999f}, {0.999f, 0.999f}};
+    for (int c = 0; c < 4; c++) {
+        icg_light_sample ls;
+        if (!icg_light_sample_piece(in->scene, src->light, above, 1, 1, 0, 0, at[c][0], at[c][1], &ls) ||
+            dot3(ls.dir, sf->ns) <= 0 || dot3(ls.dir, sf->ng) <= 0)
+            continue;
+        float dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - in->offset, tr[3];
+        if (!(dist > 0))
+            continue;
+        icg_shadow_transmittance(in, path, above, ls.dir, dist, tr);
+        bool dark = tr[0] == 0 && tr[1] == 0 && tr[2] == 0;
+        if (dark != blocked)
+            return false;
+    }
+    return true;
 }
 
 /* Whether the traced coarse pieces agree; *blocked tells which way, and
@@ -230,7 +254,8 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
         }
     bool blocked = false;
     float vis[3] = {1, 1, 1};
-    bool agreed = nc < n && coarse_agree(pcs, coarse, nc, &blocked, vis);
+    bool agreed = nc < n && in->opt->coarse_shadows && coarse_agree(pcs, coarse, nc, &blocked, vis) &&
+                  corners_agree(in, path, src, above, sf, blocked);
     if (agreed && blocked)
         return;
     /* the rest of the pieces: geometry where it is needed, rays unless agreed */

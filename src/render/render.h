@@ -63,6 +63,7 @@ typedef struct {
     float ambient_value[3];     /* -av: added where the bounces run out */
     int max_reflections;        /* -lr: specular events along a path */
     int samples_per_pixel;      /* --spp: jittered (stratified when a square) */
+    float pixel_jitter;         /* -pj: 1 spreads samples over the pixel, 0 puts them at its centre */
     /* direct light (docs/RENDERING.md, "Direct light"), Radiance's meanings */
     float source_subdivision;   /* -ds: pieces smaller than this times their distance (0 = one) */
     float camera_subdivision;   /* --camera-ds: the same at camera quality (seen from the camera,
@@ -70,6 +71,8 @@ typedef struct {
     float source_jitter;        /* -dj: sample offset within a piece, 0 = its centre, 1 = anywhere */
     float source_threshold;     /* -dt: lights whose potential is below this fraction are not tested */
     float source_certainty;     /* -dc: how many lights ahead the -dt test looks (count^dc) */
+    bool coarse_shadows;        /* --coarse-shadows: a light whose 4 x 4 first pieces and corners
+                                   agree is taken as wholly blocked or visible (default on) */
     int threads;                /* -n; 0 = every core */
     uint64_t seed;              /* --seed: another set of random streams and light positions */
     unsigned aovs;              /* ICG_AOV_* channels to add */

@@ -51,11 +51,13 @@ static const option_info options[] = {
     {"-av", "--ambient-value", 3, "R G B", "radiance added where the bounces run out (Radiance -av, default 0)", 0},
     {"-lr", "--max-reflections", 1, "N", "specular events along a path (Radiance -lr, default 8)", 0},
     {"--spp", "--samples", 1, "N", "jittered samples per pixel (stratified when a square; default 1)", 0},
+    {"-pj", "--pixel-jitter", 1, "F", "how far samples spread from the pixel's centre: 1 over the whole pixel, 0 all at the centre (rpict -pj; default 1, one sample at the centre)", 0},
     {"-ds", "--source-subdivision", 1, "F", "cut lights into pieces smaller than F times their distance, one shadow ray each (Radiance -ds, default 0.25; 0 = one piece)", 0},
     {"--camera-ds", NULL, 1, "F", "the same where the camera sees the point, directly or through mirrors and glass, up to 16 x 16 pieces, at positions fixed on the light (default 0.01)", 0},
     {"-dj", "--source-jitter", 1, "F", "sample offset in a piece: 0 its centre (rpict's look), 1 anywhere (Radiance -dj, default 1)", 0},
     {"-dt", "--source-threshold", 1, "F", "skip the shadow rays of lights whose potential is below F of what was found (Radiance -dt, default 0.05)", 0},
     {"-dc", "--source-certainty", 1, "F", "-dt looks count^F lights ahead (Radiance -dc, default 0.5)", 0},
+    {"--coarse-shadows", NULL, 1, "0|1", "1: a light whose first 4 x 4 pieces and corners agree is taken as wholly blocked or visible, so only penumbrae trace every piece; 0: trace every piece (references; default 1)", 0},
     {"--seed", NULL, 1, "S", "another set of random streams and light positions (default 0)", 0},
     {"-n", "--threads", 1, "N", "threads (default: every core); the image does not depend on it", 0},
     {"-o", "--output", 1, "FILE.exr", "output OpenEXR frame (half RGB); prepass: the pixels traced, the rest black", 0},
@@ -200,6 +202,14 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
         if (!icg_parse_long(v, 1, 1 << 20, &iv))
             return bad_value(err, n, v, "a sample count from 1 to 1048576");
         a->render.samples_per_pixel = (int)iv;
+    } else if (!strcmp(n, "--coarse-shadows")) {
+        if (!icg_parse_long(v, 0, 1, &iv))
+            return bad_value(err, n, v, "0 or 1");
+        a->render.coarse_shadows = iv == 1;
+    } else if (!strcmp(n, "-pj")) {
+        if (!icg_parse_double(v, &dv) || dv < 0 || dv > 1)
+            return bad_value(err, n, v, "a fraction from 0 to 1");
+        a->render.pixel_jitter = (float)dv;
     } else if (!strcmp(n, "-ds") || !strcmp(n, "--camera-ds") || !strcmp(n, "-dj") || !strcmp(n, "-dt") ||
                !strcmp(n, "-dc")) {
         if (!icg_parse_double(v, &dv) || dv < 0 || dv > 1)

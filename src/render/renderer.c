@@ -43,6 +43,8 @@ void icg_render_options_default(icg_render_options *opt)
     opt->ambient_bounces = 0;
     opt->max_reflections = 8;
     opt->samples_per_pixel = 1;
+    opt->pixel_jitter = 1.0f;
+    opt->coarse_shadows = true;
     opt->source_subdivision = 0.25f;
     opt->camera_subdivision = 0.01f;
     opt->source_jitter = 1.0f;
@@ -51,17 +53,21 @@ void icg_render_options_default(icg_render_options *opt)
 }
 
 /* Image-plane position of sample s of pixel (px, py): stratified when spp is
- * a square, uniformly jittered otherwise. y runs up in view coordinates. */
-static void sample_position(int px, int py, int s, int spp, int strata, icg_rng *rng, int w, int h,
+ * a square, uniformly jittered otherwise, then drawn towards the pixel's
+ * centre by -pj (0: every sample at the centre, as rpict -pj 0 does). One
+ * sample is at the centre. y runs up in view coordinates. */
+static void sample_position(int px, int py, int s, int spp, int strata, float pj, icg_rng *rng, int w, int h,
                             double *x, double *y)
 {
     double jx = icg_rng_float(rng), jy = icg_rng_float(rng);
     if (strata > 1 && strata * strata == spp) {
         jx = (s % strata + jx) / strata;
         jy = (s / strata + jy) / strata;
-    } else if (spp == 1) {
-        jx = jy = 0.5; /* one sample: the pixel centre, as rpict does with -pj 0 */
     }
+    if (spp == 1)
+        jx = jy = 0.5;
+    jx = 0.5 + pj * (jx - 0.5);
+    jy = 0.5 + pj * (jy - 0.5);
     *x = (px + jx) / w;
     *y = 1.0 - (py + jy) / h;
 }
@@ -87,7 +93,7 @@ static bool render_pixel(frame_job *job, int px, int py, int thread)
             paths[i].pattern = (uint32_t)icg_hash_mix(opt->seed * 0x9e3779b97f4a7c15ULL + (uint64_t)(s0 + i));
             icg_rng_seed_sample(&paths[i].rng, opt->seed, pixel, (uint64_t)(s0 + i));
             double x, y;
-            sample_position(px, py, s0 + i, spp, strata, &paths[i].rng, job->width, job->height, &x, &y);
+            sample_position(px, py, s0 + i, spp, strata, opt->pixel_jitter, &paths[i].rng, job->width, job->height, &x, &y);
             icg_view_ray(job->view, x, y, org[i], dir[i]);
         }
         icg_hit hits[ICG_PACKET];
