@@ -7,7 +7,10 @@ SAN      ?=
 CFLAGS_BASE = -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Wall -Wextra -Werror \
               -Wshadow -Wstrict-prototypes -Wmissing-prototypes -pthread
 PKGS     = cglm libpng
-DEP_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null) -I/usr/include/OpenEXR -I/usr/include/Imath
+# stb (libstb-dev) is compiled from its headers in src/image/stb.c, so only
+# its include path is taken, not Debian's prebuilt -lstb.
+HEADER_PKGS = stb
+DEP_CFLAGS := $(shell pkg-config --cflags $(PKGS) $(HEADER_PKGS) 2>/dev/null) -I/usr/include/OpenEXR -I/usr/include/Imath
 DEP_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lembree3 -lOpenEXRCore-3_1 -lImath-3_1 -lassimp -lflann -lz -lm
 CFLAGS   = $(CFLAGS_BASE) $(OPT) $(SAN) $(DEP_CFLAGS) -Isrc -MMD -MP
 LDFLAGS  = $(SAN) -pthread

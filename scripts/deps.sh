@@ -8,7 +8,7 @@ set -euo pipefail
 packages=(
     build-essential pkg-config
     libembree-dev libopenexr-dev libcglm-dev libflann-dev libassimp-dev
-    libcmocka-dev libpng-dev
+    libcmocka-dev libpng-dev libstb-dev
     parallel gnuplot-nox ffmpeg
 )
 

@@ -1,8 +1,10 @@
-/* image: float RGB frames with optional extra channels, OpenEXR (half) I/O and
- * tone-mapped PNG previews. Used by the renderer (output) and by the metrics. */
+/* image: float RGB frames with optional extra channels, OpenEXR (half) and
+ * Radiance picture (RGBE) I/O, tone-mapped PNG previews. Used by the renderer
+ * (output) and by the metrics. */
 #ifndef ICG_IMAGE_H
 #define ICG_IMAGE_H
 
+#include <stdbool.h>
 #include <stddef.h>
 
 #include "base/color.h"
@@ -41,6 +43,30 @@ icg_status icg_image_write_exr(const icg_image *img, const char *path, icg_error
 /* Reads the R, G, B channels of an OpenEXR file (half or float) into img.
  * Layers are not read. Errors name the file and say why. */
 icg_status icg_image_read_exr(icg_image *img, const char *path, icg_error *err);
+
+/* Reads a Radiance picture (rpict's output, .hdr or .pic: RGBE or XYZE, run-
+ * length encoded or flat) into img as radiance: the pixels over the header's
+ * EXPOSURE= and COLORCORR= values, XYZ converted to Radiance's RGB. Only
+ * rpict's pixel order (-Y H +X W, top row first) and Radiance's standard
+ * primaries. Errors name the file and say why. */
+icg_status icg_image_read_rgbe(icg_image *img, const char *path, icg_error *err);
+
+/* Writes a Radiance RGBE picture (no layers: RGBE has no room for them), -Y
+ * H +X W, through a temporary file renamed into place. Negative values and
+ * NaN are written as 0, which RGBE cannot tell from them. */
+icg_status icg_image_write_rgbe(const icg_image *img, const char *path, icg_error *err);
+
+/* Reads an OpenEXR file or a Radiance picture, told apart by their first
+ * bytes (the OpenEXR magic number, or #?RADIANCE / #?RGBE), not the name. */
+icg_status icg_image_read(icg_image *img, const char *path, icg_error *err);
+
+/* Writes img in the format the name's extension says: .exr OpenEXR, .hdr or
+ * .pic a Radiance picture; any other is an error naming those. */
+icg_status icg_image_write(const icg_image *img, const char *path, icg_error *err);
+
+/* Checks before long work that icg_image_write will take path, for an image
+ * with extra layers or not. NULL path: nothing to check. */
+icg_status icg_image_check_output(const char *path, bool layers, icg_error *err);
 
 /* Writes an 8-bit sRGB PNG preview: value * 2^exposure, clamped, sRGB curve. */
 icg_status icg_image_write_png(const icg_image *img, double exposure, const char *path,

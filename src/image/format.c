@@ -1,0 +1,73 @@
+/* format: which file format a frame is in. Reading goes by the first bytes,
+ * since names say little (Radiance pictures are .hdr, .pic or anything);
+ * writing goes by the extension, which is how the user chooses. */
+#include "image.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <strings.h>
+
+icg_status icg_image_read(icg_image *img, const char *path, icg_error *err)
+{
+    memset(img, 0, sizeof *img);
+    static const unsigned char exr_magic[4] = {0x76, 0x2f, 0x31, 0x01};
+    unsigned char head[16];
+    FILE *fp = fopen(path, "rb");
+    if (!fp) /* a missing or forbidden file is the caller's input; anything else the system's */
+        return icg_error_set(err, errno == ENOENT || errno == ENOTDIR || errno == EACCES ? ICG_ERR_INPUT : ICG_ERR_IO,
+                             "%s: cannot open: %s", path, strerror(errno));
+    size_t n = fread(head, 1, sizeof head, fp);
+    int e = errno, failed = ferror(fp);
+    fclose(fp);
+    if (failed)
+        return icg_error_set(err, ICG_ERR_IO, "%s: cannot read: %s", path, strerror(e));
+    if (n >= sizeof exr_magic && !memcmp(head, exr_magic, sizeof exr_magic))
+        return icg_image_read_exr(img, path, err);
+    if ((n >= 11 && !memcmp(head, "#?RADIANCE\n", 11)) || (n >= 7 && !memcmp(head, "#?RGBE\n", 7)))
+        return icg_image_read_rgbe(img, path, err);
+    if (n == 0)
+        return icg_error_set(err, ICG_ERR_INPUT, "%s: empty file, not an image", path);
+    return icg_error_set(err, ICG_ERR_INPUT,
+                         "%s: neither an OpenEXR file nor a Radiance picture (it starts with neither the OpenEXR "
+                         "magic number nor #?RADIANCE)", path);
+}
+
+typedef enum { FORMAT_EXR, FORMAT_RGBE } image_format;
+
+static icg_status format_of(const char *path, image_format *f, icg_error *err)
+{
+    const char *slash = strrchr(path, '/'), *dot = strrchr(path, '.');
+    if (dot && (!slash || dot > slash)) {
+        if (!strcasecmp(dot, ".exr")) {
+            *f = FORMAT_EXR;
+            return ICG_OK;
+        }
+        if (!strcasecmp(dot, ".hdr") || !strcasecmp(dot, ".pic")) {
+            *f = FORMAT_RGBE;
+            return ICG_OK;
+        }
+    }
+    return icg_error_set(err, ICG_ERR_INPUT,
+                         "%s: unknown image format: name it .exr (OpenEXR) or .hdr or .pic (Radiance picture)", path);
+}
+
+icg_status icg_image_check_output(const char *path, bool layers, icg_error *err)
+{
+    image_format f;
+    icg_status st = path ? format_of(path, &f, err) : ICG_OK;
+    if (!st && path && layers && f == FORMAT_RGBE)
+        return icg_error_set(err, ICG_ERR_INPUT,
+                             "%s: a Radiance picture holds RGB only, no extra layers: write OpenEXR (.exr) for "
+                             "--aov", path);
+    return st;
+}
+
+icg_status icg_image_write(const icg_image *img, const char *path, icg_error *err)
+{
+    image_format f;
+    icg_status st = format_of(path, &f, err);
+    if (st)
+        return st;
+    return f == FORMAT_EXR ? icg_image_write_exr(img, path, err) : icg_image_write_rgbe(img, path, err);
+}
