@@ -20,16 +20,17 @@ static void usage(FILE *fp)
             "and BFM_t = |B_t - B_{t-1}| (the Brightness Flickering Metric). Per K x K tile the\n"
             "same gives the tile BFM, and the flicker index |B_{t+1} - 2 B_t + B_{t-1}|, which\n"
             "cancels the smooth change a moving camera causes and keeps flicker. Frames are\n"
-            "OpenEXR files of one size, sorted by the frame number in their names.\n\n"
+            "images of one size, OpenEXR files or Radiance pictures (rpict's .hdr or .pic),\n"
+            "also mixed, sorted by the frame number in their names.\n\n"
             "options:\n"
             "  --region X0 Y0 X1 Y1   only pixels x in [X0, X1), y in [Y0, Y1), y = 0 the top row\n"
-            "  --mask M.exr           only pixels where M's luminance is above 0.5\n"
+            "  --mask M.exr           only pixels where M's luminance is above 0.5 (OpenEXR or Radiance)\n"
             "  --tiles K              tile size for the tile BFM and the flicker index (default 16)\n"
             "  --heatmap F.png        the tile BFM as a heat map (F-NAME.png for each of several series)\n"
             "  --index                also print the flicker index of every frame\n"
             "  --csv F.csv            per frame: series, frame, file, B_t, BFM_t, tile BFM, flicker index\n"
             "  --plot F.png           BFM against frame, one line a series (gnuplot)\n"
-            "  --series NAME=WHERE    a series of frames: a folder of .exr files or a glob pattern\n"
+            "  --series NAME=WHERE    a series of frames: a folder (its .exr, .hdr and .pic files) or a glob\n"
             "  -h, --help             this help\n");
 }
 

@@ -11,10 +11,12 @@
 static void usage(FILE *fp)
 {
     fprintf(fp,
-            "usage: icgrid diff [options] IMAGE.exr REFERENCE.exr\n\n"
+            "usage: icgrid diff [options] IMAGE REFERENCE\n\n"
             "How far IMAGE is from REFERENCE, in luminance (0.2126 R + 0.7152 G + 0.0722 B):\n"
             "RMSE, relative RMSE (over the reference's mean luminance), the largest absolute\n"
-            "difference and PSNR (peak: the reference's largest luminance).\n\n"
+            "difference and PSNR (peak: the reference's largest luminance). Each image is an\n"
+            "OpenEXR file or a Radiance picture (rpict's .hdr or .pic, read as radiance:\n"
+            "EXPOSURE= divided out), told apart by content.\n\n"
             "options:\n"
             "  --region X0 Y0 X1 Y1   only pixels x in [X0, X1), y in [Y0, Y1), y = 0 the top row\n"
             "  --heatmap F.png        the absolute difference per pixel as a heat map\n"
@@ -51,22 +53,22 @@ int icg_diff_command(int argc, char **argv)
         } else if (o[0] == '-' && o[1]) {
             st = icg_error_set(&err, ICG_ERR_INPUT, "unknown option '%s' (see icgrid diff --help)", o);
         } else if (nfiles == 2) {
-            st = icg_error_set(&err, ICG_ERR_INPUT, "give two images, IMAGE.exr and REFERENCE.exr; '%s' is a third", o);
+            st = icg_error_set(&err, ICG_ERR_INPUT, "give two images, IMAGE and REFERENCE; '%s' is a third", o);
         } else {
             files[nfiles++] = o;
         }
     }
     if (!st && nfiles != 2)
-        st = icg_error_set(&err, ICG_ERR_INPUT, "give two images, IMAGE.exr and REFERENCE.exr");
+        st = icg_error_set(&err, ICG_ERR_INPUT, "give two images, IMAGE and REFERENCE");
     if (!st)
         st = icg_path_check_writable(heatmap, "--heatmap", &err);
     icg_image a, b;
     memset(&a, 0, sizeof a);
     memset(&b, 0, sizeof b);
     if (!st)
-        st = icg_image_read_exr(&a, files[0], &err);
+        st = icg_image_read(&a, files[0], &err);
     if (!st)
-        st = icg_image_read_exr(&b, files[1], &err);
+        st = icg_image_read(&b, files[1], &err);
     if (!st && (a.width != b.width || a.height != b.height))
         st = icg_error_set(&err, ICG_ERR_INPUT, "%s is %dx%d, %s is %dx%d: images must have one size", files[0],
                            a.width, a.height, files[1], b.width, b.height);

@@ -28,9 +28,9 @@ long icg_frame_number(const char *path);
  * number when there are several, and two files of one number. */
 icg_status icg_frames_sort(const char **files, int count, icg_error *err);
 
-/* The frames of a series given as a folder (every *.exr in it) or a glob
- * pattern, sorted by frame number. *files (each string and the array) is
- * the caller's to free with icg_frames_free. */
+/* The frames of a series given as a folder (every *.exr, *.hdr and *.pic in
+ * it) or a glob pattern, sorted by frame number. *files (each string and the
+ * array) is the caller's to free with icg_frames_free. */
 icg_status icg_frames_expand(const char *dir_or_glob, char ***files, int *count, icg_error *err);
 void icg_frames_free(char **files, int count);
 
@@ -39,7 +39,7 @@ void icg_frames_free(char **files, int count);
 typedef struct {
     bool has_region;
     icg_region region;
-    const char *mask;     /* mask image (EXR): pixels whose luminance is > 0.5 count; or NULL */
+    const char *mask;     /* mask image (OpenEXR or Radiance): pixels whose luminance is > 0.5 count; or NULL */
     int tile;             /* K of the K x K tiles (default 16) */
 } icg_flicker_options;
 

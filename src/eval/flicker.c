@@ -54,7 +54,7 @@ static icg_status selection(const icg_flicker_options *opt, int w, int h, unsign
     if (opt->mask) {
         icg_image m;
         memset(&m, 0, sizeof m);
-        icg_status st = icg_image_read_exr(&m, opt->mask, err);
+        icg_status st = icg_image_read(&m, opt->mask, err);
         if (!st && (m.width != w || m.height != h))
             st = icg_error_set(err, ICG_ERR_INPUT, "mask %s is %dx%d, the frames are %dx%d", opt->mask, m.width,
                                m.height, w, h);
@@ -89,7 +89,7 @@ icg_status icg_flicker_measure(const char *const *files, int count, const icg_fl
     icg_status st = ICG_OK;
     for (int t = 0; t < count && !st; t++) {
         icg_image img;
-        if ((st = icg_image_read_exr(&img, files[t], err)))
+        if ((st = icg_image_read(&img, files[t], err)))
             break;
         if (t == 0) {
             s->frames = count, s->width = img.width, s->height = img.height;

@@ -67,14 +67,28 @@ void icg_frames_free(char **files, int count)
     free(files);
 }
 
-static icg_status from_glob(const char *pattern, char ***files, int *count, icg_error *err)
+/* The files that match any of the patterns (at least one must match). */
+static icg_status from_globs(const char *const *patterns, int npatterns, char ***files, int *count, icg_error *err)
 {
     glob_t g;
-    int rc = glob(pattern, 0, NULL, &g);
-    if (rc == GLOB_NOMATCH)
-        return icg_error_set(err, ICG_ERR_INPUT, "%s: no such folder, and no file matches it", pattern);
-    if (rc)
-        return icg_error_set(err, ICG_ERR_IO, "%s: cannot list the files", pattern);
+    int rc = GLOB_NOMATCH;
+    bool any = false;
+    for (int i = 0; i < npatterns; i++) {
+        rc = glob(patterns[i], any ? GLOB_APPEND : 0, NULL, &g);
+        if (rc == 0)
+            any = true;
+        else if (rc != GLOB_NOMATCH)
+            break;
+        else if (!any) /* glob may hold memory even when nothing matched */
+            globfree(&g);
+    }
+    if (rc && rc != GLOB_NOMATCH) {
+        if (any)
+            globfree(&g);
+        return icg_error_set(err, ICG_ERR_IO, "%s: cannot list the files", patterns[0]);
+    }
+    if (!any)
+        return icg_error_set(err, ICG_ERR_INPUT, "%s: no such folder, and no file matches it", patterns[0]);
     char **out = calloc(g.gl_pathc, sizeof *out);
     icg_status st = out ? ICG_OK : icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
     for (size_t i = 0; !st && i < g.gl_pathc; i++)
@@ -98,14 +112,21 @@ icg_status icg_frames_expand(const char *dir_or_glob, char ***files, int *count,
     struct stat sb;
     icg_status st;
     if (stat(dir_or_glob, &sb) == 0 && S_ISDIR(sb.st_mode)) {
-        char pattern[4096];
+        /* the frame formats icg_image_read takes, by their usual names */
+        static const char *const ext[] = {"exr", "hdr", "pic"};
+        char patterns[3][4096];
+        const char *p[3];
         size_t len = strlen(dir_or_glob);
-        snprintf(pattern, sizeof pattern, "%s%s*.exr", dir_or_glob, len && dir_or_glob[len - 1] == '/' ? "" : "/");
-        st = from_glob(pattern, files, count, err);
+        for (int i = 0; i < 3; i++) {
+            snprintf(patterns[i], sizeof patterns[i], "%s%s*.%s", dir_or_glob,
+                     len && dir_or_glob[len - 1] == '/' ? "" : "/", ext[i]);
+            p[i] = patterns[i];
+        }
+        st = from_globs(p, 3, files, count, err);
         if (st && err->status == ICG_ERR_INPUT)
-            st = icg_error_set(err, ICG_ERR_INPUT, "%s: no .exr frames in the folder", dir_or_glob);
+            st = icg_error_set(err, ICG_ERR_INPUT, "%s: no .exr, .hdr or .pic frames in the folder", dir_or_glob);
     } else {
-        st = from_glob(dir_or_glob, files, count, err);
+        st = from_globs(&dir_or_glob, 1, files, count, err);
     }
     if (!st)
         st = icg_frames_sort((const char **)*files, *count, err);

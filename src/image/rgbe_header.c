@@ -155,8 +155,10 @@ icg_status icg_rgbe_header_parse(const unsigned char *buf, size_t size, const ch
     h->colorcorr[0] = h->colorcorr[1] = h->colorcorr[2] = 1;
     size_t pos = 0;
     line_span line;
-    if (!next_line(buf, size, &pos, &line) ||
-        !((line.len == 10 && !memcmp(line.start, "#?RADIANCE", 10)) || (line.len == 6 && !memcmp(line.start, "#?RGBE", 6))))
+    bool radiance = next_line(buf, size, &pos, &line) &&
+                    ((line.len == 10 && !memcmp(line.start, "#?RADIANCE", 10)) ||
+                     (line.len == 6 && !memcmp(line.start, "#?RGBE", 6)));
+    if (!radiance)
         return icg_error_set(err, ICG_ERR_INPUT, "%s: not a Radiance picture (the first line is not #?RADIANCE)", path);
     for (;;) {
         if (!next_line(buf, size, &pos, &line))

@@ -55,7 +55,7 @@ static const option_info options[] = {
     {"-ds", "--source-subdivision", 1, "F", "cut lights into pieces smaller than F times their distance, one shadow ray each, at every hit (Radiance -ds; default 0.5, as costly as Radiance's 0.2, which skips rays by -dc; 0 = one ray)", 0},
     {"--seed", NULL, 1, "S", "another set of random streams (default 0)", 0},
     {"-n", "--threads", 1, "N", "threads (default: every core); the image does not depend on it", 0},
-    {"-o", "--output", 1, "FILE.exr", "output OpenEXR frame (half RGB); prepass: the pixels traced, the rest black", 0},
+    {"-o", "--output", 1, "FILE.exr", "output frame: .exr OpenEXR (half RGB, --aov layers), .hdr or .pic Radiance picture (RGBE); prepass: the pixels traced, the rest black", 0},
     {"--stop-ratio", NULL, 1, "R", "stop when level-0 cache hits reach R x misses (default 10)", ONLY_PREPASS},
     {"--base-rays", NULL, 1, "N", "trace at least N primary rays before the stop rule applies (default 128)", ONLY_PREPASS},
     {"--preview", NULL, 1, "FILE.png", "the traced pixels (the rest dark blue), tone-mapped", ONLY_PREPASS},
@@ -492,6 +492,8 @@ static int run(int argc, char **argv, bool prepass)
     if (!st)
         st = icg_path_check_writable(a.output, "output", &err);
     if (!st)
+        st = icg_image_check_output(a.output, a.render.aovs != 0, &err);
+    if (!st)
         st = icg_path_check_writable(a.png, "--png", &err);
     if (!st)
         st = icg_path_check_writable(a.stats, "--stats", &err);
@@ -525,7 +527,7 @@ static int run(int argc, char **argv, bool prepass)
         st = render(&a, scene, cache, w, h, &img, &rs, &traced, &err);
     }
     if (!st && a.output)
-        st = icg_image_write_exr(&img, a.output, &err);
+        st = icg_image_write(&img, a.output, &err);
     if (!st && a.preview)
         st = write_preview(&a, &img, traced, &err);
     free(traced);

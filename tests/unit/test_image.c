@@ -1,7 +1,8 @@
-/* Unit tests of src/image: frames, layers, OpenEXR and PNG files. Every test
- * works in its own mkdtemp directory, removed afterwards. Test files in other
- * shapes (float, tiled, offset windows, no RGB) are written here directly
- * through the OpenEXR core API, independently of the code under test. */
+/* Unit tests of src/image: frames, layers, OpenEXR, Radiance pictures and
+ * PNG files. Every test works in its own mkdtemp directory, removed
+ * afterwards. Test files in other shapes (float, tiled, offset windows, no
+ * RGB; Radiance headers) are written here directly, through the OpenEXR
+ * core API or byte by byte, independently of the code under test. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -804,6 +805,348 @@ static void png_write_refuses_a_non_finite_exposure(void **state)
     icg_image_free(&img);
 }
 
+/* ---- Radiance pictures ---------------------------------------------------- */
+
+/* A Radiance picture written byte by byte, independently of the code under
+ * test: the header text (its lines, without the blank line that ends it),
+ * the resolution line, then flat RGBE pixels, 4 bytes each (no run-length
+ * encoding, as Radiance writes pictures under 8 pixels wide). */
+static void write_radiance(const char *path, const char *header, const char *resolution,
+                           const unsigned char *pixels, size_t n)
+{
+    FILE *fp = fopen(path, "wb");
+    assert_non_null(fp);
+    assert_true(fprintf(fp, "%s\n\n%s\n", header, resolution) > 0);
+    assert_int_equal(fwrite(pixels, 1, n, fp), n);
+    assert_int_equal(fclose(fp), 0);
+}
+
+/* What Radiance reads an RGBE byte quadruple as: (m + 1/2) 2^(e - 136). */
+static double radiance_value(const unsigned char *px, int c)
+{
+    return px[3] ? ldexp(px[c] + 0.5, px[3] - 136) : 0.0;
+}
+
+/* 4 x 2 normalised pixels (largest mantissa at least 128), all different. */
+static void flat_pixels(unsigned char px[32])
+{
+    for (int i = 0; i < 8; i++) {
+        px[4 * i] = (unsigned char)(128 + 15 * i);
+        px[4 * i + 1] = (unsigned char)(60 + 7 * i);
+        px[4 * i + 2] = (unsigned char)(3 + 20 * i);
+        px[4 * i + 3] = (unsigned char)(126 + i);
+    }
+}
+
+/* RGBE keeps 8 bits of the largest channel: any channel is within 1/256 of
+ * it (Radiance's reading is the middle of the encoder's step of 1/128). */
+static void assert_rgbe_close(const float *expect, const float *got)
+{
+    float top = fmaxf(expect[0], fmaxf(expect[1], expect[2]));
+    for (int c = 0; c < 3; c++)
+        assert_true(fabsf(expect[c] - got[c]) <= top / 250 + 1e-30f);
+}
+
+static void assert_relative(double expect, double got, double rel)
+{
+    if (!(fabs(expect - got) <= rel * fabs(expect)))
+        fail_msg("%.9g is not within %g of %.9g", got, rel, expect);
+}
+
+static void read_expecting(const char *path, icg_status want, const char *text)
+{
+    icg_image img;
+    icg_error err;
+    assert_int_equal(icg_image_read(&img, path, &err), want);
+    assert_null(img.rgb);
+    assert_non_null(strstr(err.message, path));
+    if (!strstr(err.message, text))
+        fail_msg("message '%s' lacks '%s'", err.message, text);
+}
+
+static void rgbe_round_trip_keeps_values_within_rgbe_precision(void **state)
+{
+    /* 37 wide is run-length encoded, 5 wide is flat */
+    const int widths[2] = {37, 5};
+    for (int k = 0; k < 2; k++) {
+        const char *path = file_in(state, k ? "flat.hdr" : "rle.hdr");
+        icg_image img, back;
+        icg_error err;
+        make_image(&img, widths[k], 21);
+        img.rgb[0] = 0.0f;
+        img.rgb[3] = 1e-6f;
+        img.rgb[4] = 3e5f;
+        assert_int_equal(icg_image_write_rgbe(&img, path, &err), ICG_OK);
+        assert_int_equal(icg_image_read_rgbe(&back, path, &err), ICG_OK);
+        assert_int_equal(back.width, widths[k]);
+        assert_int_equal(back.height, 21);
+        for (size_t i = 0; i < (size_t)widths[k] * 21; i++)
+            assert_rgbe_close(img.rgb + 3 * i, back.rgb + 3 * i);
+        icg_image_free(&img);
+        icg_image_free(&back);
+    }
+}
+
+static void rgbe_write_is_a_top_row_first_picture_without_temporary_files(void **state)
+{
+    const char *path = file_in(state, "only.pic");
+    icg_image img;
+    icg_error err;
+    make_image(&img, 9, 4);
+    assert_int_equal(icg_image_write(&img, path, &err), ICG_OK);
+    assert_int_equal(entries_in(state), 1);
+    char head[256] = "";
+    FILE *fp = fopen(path, "rb");
+    assert_non_null(fp);
+    assert_true(fread(head, 1, sizeof head - 1, fp) > 0);
+    fclose(fp);
+    assert_memory_equal(head, "#?RADIANCE\n", 11);
+    assert_non_null(strstr(head, "FORMAT=32-bit_rle_rgbe\n"));
+    assert_non_null(strstr(head, "\n\n-Y 4 +X 9\n"));
+    icg_image_free(&img);
+}
+
+static void rgbe_write_stores_negative_values_and_nan_as_black(void **state)
+{
+    const char *path = file_in(state, "neg.hdr");
+    icg_image img, back;
+    icg_error err;
+    assert_int_equal(icg_image_init(&img, 2, 1, &err), ICG_OK);
+    const float in[6] = {-1.0f, NAN, -INFINITY, 0.5f, -0.25f, NAN};
+    memcpy(img.rgb, in, sizeof in);
+    assert_int_equal(icg_image_write_rgbe(&img, path, &err), ICG_OK);
+    assert_int_equal(icg_image_read_rgbe(&back, path, &err), ICG_OK);
+    for (int i = 0; i < 3; i++)
+        assert_true(back.rgb[i] == 0.0f);
+    assert_true(fabsf(back.rgb[3] - 0.5f) < 0.5f / 128);
+    assert_true(back.rgb[4] < 0.5f / 128 && back.rgb[5] < 0.5f / 128);
+    icg_image_free(&img);
+    icg_image_free(&back);
+}
+
+static void rgbe_write_refuses_layers(void **state)
+{
+    const char *path = file_in(state, "layers.hdr");
+    icg_image img;
+    icg_error err;
+    make_image(&img, 4, 4);
+    assert_int_equal(icg_image_add_layer(&img, "depth", 1, NULL, &err), ICG_OK);
+    assert_int_equal(icg_image_write(&img, path, &err), ICG_ERR_INPUT);
+    assert_non_null(strstr(err.message, "depth"));
+    assert_int_equal(entries_in(state), 0);
+    assert_int_equal(icg_image_check_output(path, true, &err), ICG_ERR_INPUT);
+    assert_int_equal(icg_image_check_output(path, false, &err), ICG_OK);
+    icg_image_free(&img);
+}
+
+static void rgbe_read_takes_radiance_values_over_the_exposure(void **state)
+{
+    /* pfilt -e 2 doubles the pixels and says EXPOSURE=2: radiance is half
+     * of what is stored; several EXPOSURE= lines multiply */
+    const char *headers[3] = {"#?RADIANCE\nFORMAT=32-bit_rle_rgbe",
+                              "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\nEXPOSURE=2",
+                              "#?RADIANCE\nEXPOSURE= 0.5\nFORMAT=32-bit_rle_rgbe\nEXPOSURE=8.0e+00 "};
+    const double exposure[3] = {1, 2, 4};
+    unsigned char px[32];
+    flat_pixels(px);
+    for (int k = 0; k < 3; k++) {
+        const char *path = file_in(state, "e.hdr");
+        write_radiance(path, headers[k], "-Y 2 +X 4", px, sizeof px);
+        icg_image img;
+        icg_error err;
+        assert_int_equal(icg_image_read(&img, path, &err), ICG_OK);
+        assert_int_equal(img.width, 4);
+        assert_int_equal(img.height, 2);
+        for (int i = 0; i < 8; i++) /* top row first, as stored */
+            for (int c = 0; c < 3; c++)
+                assert_relative(radiance_value(px + 4 * i, c) / exposure[k], img.rgb[3 * i + c], 1e-6);
+        icg_image_free(&img);
+    }
+}
+
+static void rgbe_read_divides_each_channel_by_its_colour_correction(void **state)
+{
+    const char *path = file_in(state, "cc.hdr");
+    unsigned char px[32];
+    flat_pixels(px);
+    write_radiance(path, "#?RGBE\nCOLORCORR= 2 0.5 4\nEXPOSURE=3\nFORMAT=32-bit_rle_rgbe", "-Y 2 +X 4", px,
+                   sizeof px);
+    const double by[3] = {6, 1.5, 12};
+    icg_image img;
+    icg_error err;
+    assert_int_equal(icg_image_read(&img, path, &err), ICG_OK);
+    for (int i = 0; i < 8; i++)
+        for (int c = 0; c < 3; c++)
+            assert_relative(radiance_value(px + 4 * i, c) / by[c], img.rgb[3 * i + c], 1e-6);
+    icg_image_free(&img);
+}
+
+static void rgbe_read_converts_xyze_to_radiance_rgb(void **state)
+{
+    /* XYZE holds Y in cd/m^2, 179 times radiance (rpict -pXYZ). Radiance's
+     * white is equal energy, XYZ (1,1,1) is RGB (1,1,1); and the Y of RGB is
+     * Radiance's brightness, 0.265074126 R + 0.670114631 G + 0.064811243 B
+     * (color.h). */
+    const char *path = file_in(state, "xyz.hdr");
+    const unsigned char px[8] = {179, 179, 179, 136, 150, 200, 100, 136};
+    write_radiance(path, "#?RADIANCE\nFORMAT=32-bit_rle_xyze", "-Y 1 +X 2", px, sizeof px);
+    icg_image img;
+    icg_error err;
+    assert_int_equal(icg_image_read(&img, path, &err), ICG_OK);
+    double white = radiance_value(px, 0) / 179;
+    for (int c = 0; c < 3; c++)
+        assert_relative(white, img.rgb[c], 1e-5);
+    const float *rgb = img.rgb + 3;
+    double y = 0.265074126 * rgb[0] + 0.670114631 * rgb[1] + 0.064811243 * rgb[2];
+    assert_relative(radiance_value(px + 4, 1) / 179, y, 1e-5);
+    assert_true(rgb[0] > 0 && rgb[1] > 0 && rgb[2] > 0);
+    icg_image_free(&img);
+}
+
+static void rgbe_read_takes_rpicts_header_and_one_without_format(void **state)
+{
+    /* rpict's lines (padded resolution, PRIMARIES= the standard ones, a
+     * VIEW=) and Radiance's default of RGBE when FORMAT= is missing */
+    const char *headers[2] = {"#?RADIANCE\noconv -f s.rad\nrpict -vf v.vf\nSOFTWARE= RADIANCE 6.0a\n"
+                              "VIEW= -vtv -vp 0 0 -2\nPRIMARIES= 0.6400 0.3300 0.2900 0.6000 0.1500 0.0600 "
+                              "0.3333 0.3333\nFORMAT=32-bit_rle_rgbe",
+                              "#?RADIANCE\nSOFTWARE= hand-made"};
+    unsigned char px[32];
+    flat_pixels(px);
+    for (int k = 0; k < 2; k++) {
+        const char *path = file_in(state, "any_name");
+        write_radiance(path, headers[k], "-Y        2 +X        4", px, sizeof px);
+        icg_image img;
+        icg_error err;
+        assert_int_equal(icg_image_read(&img, path, &err), ICG_OK);
+        assert_relative(radiance_value(px + 28, 0), img.rgb[21], 1e-6);
+        icg_image_free(&img);
+    }
+}
+
+static void image_read_tells_formats_apart_by_content_not_name(void **state)
+{
+    const char *exr = file_in(state, "is_exr.hdr");
+    icg_image img, back;
+    icg_error err;
+    make_image(&img, 9, 3);
+    assert_int_equal(icg_image_write_exr(&img, exr, &err), ICG_OK);
+    assert_int_equal(icg_image_read(&back, exr, &err), ICG_OK);
+    assert_half_close(img.rgb[5], back.rgb[5]);
+    icg_image_free(&back);
+    const char *hdr = file_in(state, "is_hdr.exr");
+    assert_int_equal(icg_image_write_rgbe(&img, hdr, &err), ICG_OK);
+    assert_int_equal(icg_image_read(&back, hdr, &err), ICG_OK);
+    assert_rgbe_close(img.rgb + 3, back.rgb + 3);
+    icg_image_free(&back);
+    icg_image_free(&img);
+    const char *junk = file_in(state, "junk.hdr");
+    write_bytes(junk, "P6\n4 4\n255\n", 11);
+    read_expecting(junk, ICG_ERR_INPUT, "neither an OpenEXR file nor a Radiance picture");
+    write_bytes(junk, "", 0);
+    read_expecting(junk, ICG_ERR_INPUT, "empty file");
+    read_expecting(file_in(state, "absent.hdr"), ICG_ERR_INPUT, "No such file");
+}
+
+static void image_write_goes_by_the_extension(void **state)
+{
+    icg_image img, back;
+    icg_error err;
+    make_image(&img, 3, 2);
+    const char *names[3] = {"a.pic", "b.HDR", "c.exr"};
+    for (int k = 0; k < 3; k++) {
+        assert_int_equal(icg_image_write(&img, file_in(state, names[k]), &err), ICG_OK);
+        FILE *fp = fopen(file_in(state, names[k]), "rb");
+        assert_non_null(fp);
+        unsigned char head[2];
+        assert_int_equal(fread(head, 1, 2, fp), 2);
+        fclose(fp);
+        assert_int_equal(head[0], k < 2 ? '#' : 0x76);
+        assert_int_equal(icg_image_read(&back, file_in(state, names[k]), &err), ICG_OK);
+        icg_image_free(&back);
+    }
+    const char *bad[3] = {"d.tif", "hdr", "dir.hdr/e"};
+    for (int k = 0; k < 3; k++) {
+        assert_int_equal(icg_image_write(&img, file_in(state, bad[k]), &err), ICG_ERR_INPUT);
+        assert_non_null(strstr(err.message, ".exr (OpenEXR) or .hdr or .pic"));
+        assert_int_equal(icg_image_check_output(file_in(state, bad[k]), false, &err), ICG_ERR_INPUT);
+    }
+    assert_int_equal(icg_image_check_output(NULL, true, &err), ICG_OK);
+    assert_int_equal(entries_in(state), 3);
+    icg_image_free(&img);
+}
+
+static void rgbe_read_refuses_a_truncated_file(void **state)
+{
+    /* cut in the run-length encoded pixels (stb alone would loop forever on
+     * some cuts), right after the header, inside the header, and in flat
+     * pixels */
+    const char *path = file_in(state, "cut.hdr");
+    icg_image img;
+    icg_error err;
+    make_image(&img, 64, 64);
+    assert_int_equal(icg_image_write_rgbe(&img, path, &err), ICG_OK);
+    icg_image_free(&img);
+    struct stat st;
+    assert_int_equal(stat(path, &st), 0);
+    for (off_t cut = st.st_size - 1; cut > st.st_size / 2; cut -= 97) {
+        assert_int_equal(truncate(path, cut), 0);
+        read_expecting(path, ICG_ERR_INPUT, "truncated");
+    }
+    unsigned char px[32];
+    flat_pixels(px);
+    write_radiance(path, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe", "-Y 2 +X 4", px, 0);
+    read_expecting(path, ICG_ERR_INPUT, "truncated");
+    write_radiance(path, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe", "-Y 2 +X 4", px, sizeof px - 1);
+    read_expecting(path, ICG_ERR_INPUT, "truncated");
+    write_bytes(path, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n", 34);
+    read_expecting(path, ICG_ERR_INPUT, "the header does not end");
+    write_bytes(path, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2", 39);
+    read_expecting(path, ICG_ERR_INPUT, "no resolution line");
+}
+
+static void rgbe_read_refuses_garbage(void **state)
+{
+    const char *path = file_in(state, "garbage.hdr");
+    unsigned char bytes[300] = "#?RADIANCE\n";
+    for (size_t i = 11; i < sizeof bytes; i++)
+        bytes[i] = (unsigned char)(i * 37 + 11);
+    write_bytes(path, bytes, sizeof bytes);
+    read_expecting(path, ICG_ERR_INPUT, path);
+    /* a good header, then a run longer than the scanline */
+    unsigned char rle[8] = {2, 2, 0, 37, 200, 7, 0, 0};
+    write_radiance(path, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe", "-Y 2 +X 37", rle, sizeof rle);
+    read_expecting(path, ICG_ERR_INPUT, "corrupt");
+    write_radiance(path, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe", "-Y 2 +X four", rle, sizeof rle);
+    read_expecting(path, ICG_ERR_INPUT, "bad resolution line '-Y 2 +X four'");
+    write_radiance(path, "#?RADIANCE\nEXPOSURE=bright", "-Y 2 +X 4", rle, sizeof rle);
+    read_expecting(path, ICG_ERR_INPUT, "bad header line 'EXPOSURE=bright'");
+    write_radiance(path, "#?RADIANCE\nEXPOSURE=0", "-Y 2 +X 4", rle, sizeof rle);
+    read_expecting(path, ICG_ERR_INPUT, "EXPOSURE=0");
+    write_radiance(path, "#?RADIANCE\nFORMAT=Radiance_spectra", "-Y 2 +X 4", rle, sizeof rle);
+    read_expecting(path, ICG_ERR_INPUT, "pixel format 'Radiance_spectra' is not supported");
+    write_radiance(path, "#?RADIANCE\nPRIMARIES= 0.7 0.3 0.2 0.7 0.1 0.1 0.3333 0.3333", "-Y 2 +X 4", rle,
+                   sizeof rle);
+    read_expecting(path, ICG_ERR_INPUT, "ra_xyze -r");
+}
+
+static void rgbe_read_refuses_other_pixel_orders_and_sizes(void **state)
+{
+    const char *path = file_in(state, "order.hdr");
+    unsigned char px[32];
+    flat_pixels(px);
+    const char *orders[4] = {"+Y 2 +X 4", "-Y 2 -X 4", "+X 4 -Y 2", "-X 4 +Y 2"};
+    for (int k = 0; k < 4; k++) {
+        write_radiance(path, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe", orders[k], px, sizeof px);
+        read_expecting(path, ICG_ERR_INPUT, orders[k]);
+        read_expecting(path, ICG_ERR_INPUT, "only -Y H +X W");
+    }
+    write_radiance(path, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe", "-Y 0 +X 4", px, sizeof px);
+    read_expecting(path, ICG_ERR_INPUT, "picture size 4x0 is out of range");
+    write_radiance(path, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe", "-Y 2 +X 100000", px, sizeof px);
+    read_expecting(path, ICG_ERR_INPUT, "out of range");
+}
+
 #define T(f) cmocka_unit_test_setup_teardown(f, setup, teardown)
 
 int main(void)
@@ -840,6 +1183,19 @@ int main(void)
         T(png_write_into_a_missing_directory_is_an_io_error),
         T(png_write_that_cannot_rename_removes_its_temporary_file),
         T(png_write_refuses_a_non_finite_exposure),
+        T(rgbe_round_trip_keeps_values_within_rgbe_precision),
+        T(rgbe_write_is_a_top_row_first_picture_without_temporary_files),
+        T(rgbe_write_stores_negative_values_and_nan_as_black),
+        T(rgbe_write_refuses_layers),
+        T(rgbe_read_takes_radiance_values_over_the_exposure),
+        T(rgbe_read_divides_each_channel_by_its_colour_correction),
+        T(rgbe_read_converts_xyze_to_radiance_rgb),
+        T(rgbe_read_takes_rpicts_header_and_one_without_format),
+        T(image_read_tells_formats_apart_by_content_not_name),
+        T(image_write_goes_by_the_extension),
+        T(rgbe_read_refuses_a_truncated_file),
+        T(rgbe_read_refuses_garbage),
+        T(rgbe_read_refuses_other_pixel_orders_and_sizes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
