@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Nothing leaks and no memory error happens under valgrind: a small render
-# with every output, and two kinds of bad input.
+# with every output, and two kinds of bad input; the metrics, on OpenEXR
+# frames and Radiance pictures.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 : "${ICGRID:?}"
@@ -38,12 +39,19 @@ cp "$out/a.exr" "$out/frames/frame_0002.exr"
 "${vg[@]}" "$ICGRID" bfm --tiles 4 --csv "$out/b.csv" --heatmap "$out/h.png" --plot "$out/p.png" --index \
     --series "one=$out/frames" --series "two=$out/frames/frame_*.exr" >/dev/null 2>&1
 "${vg[@]}" "$ICGRID" diff --heatmap "$out/d.png" "$out/frames/frame_0000.exr" "$out/frames/frame_0001.exr" >/dev/null
-set +e
-"${vg[@]}" "$ICGRID" bfm "$out/frames/frame_0000.exr" "$out/p_0001.vf" 2>"$out/err"
-rc=$?
-set -e
-if [ "$rc" -ne 2 ]; then
-    echo "test_valgrind: bfm of a non-image: exit status $rc, expected 2" >&2
-    cat "$out/err" >&2
-    exit 1
-fi
+# Radiance pictures: written, read as a frame among OpenEXR ones, and cut short
+"${vg[@]}" "$ICGRID" render -vf scenes/cornell/default.vf -x 12 -y 12 -ab 1 --seed 2 -q -o "$out/frames/frame_0003.hdr" \
+    scenes/cornell/cornell.rad
+"${vg[@]}" "$ICGRID" bfm --series "mixed=$out/frames" >/dev/null
+head -c 150 "$out/frames/frame_0003.hdr" >"$out/cut_0004.hdr"
+for bad in "$out/p_0001.vf" "$out/cut_0004.hdr"; do
+    set +e
+    "${vg[@]}" "$ICGRID" bfm "$out/frames/frame_0000.exr" "$bad" 2>"$out/err"
+    rc=$?
+    set -e
+    if [ "$rc" -ne 2 ]; then
+        echo "test_valgrind: bfm of a non-image ($bad): exit status $rc, expected 2" >&2
+        cat "$out/err" >&2
+        exit 1
+    fi
+done
