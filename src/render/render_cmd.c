@@ -55,7 +55,7 @@ static const option_info options[] = {
     {"-ds", "--source-subdivision", 1, "F", "cut lights into pieces smaller than F times their distance, one shadow ray each, at every hit (Radiance -ds; default 0.5, as costly as Radiance's 0.2, which skips rays by -dc; 0 = one ray)", 0},
     {"--seed", NULL, 1, "S", "another set of random streams (default 0)", 0},
     {"-n", "--threads", 1, "N", "threads (default: every core); the image does not depend on it", 0},
-    {"-o", "--output", 1, "FILE.exr", "output frame: .exr OpenEXR (half RGB, --aov layers), .hdr or .pic Radiance picture (RGBE); prepass: the pixels traced, the rest black", 0},
+    {"-o", "--output", 1, "FILE", "output frame: .exr OpenEXR (half RGB, --aov layers), .hdr or .pic Radiance picture (RGBE); prepass: the pixels traced, the rest black", 0},
     {"--stop-ratio", NULL, 1, "R", "stop when level-0 cache hits reach R x misses (default 10)", ONLY_PREPASS},
     {"--base-rays", NULL, 1, "N", "trace at least N primary rays before the stop rule applies (default 128)", ONLY_PREPASS},
     {"--preview", NULL, 1, "FILE.png", "the traced pixels (the rest dark blue), tone-mapped", ONLY_PREPASS},
