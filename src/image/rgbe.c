@@ -71,9 +71,8 @@ static icg_status read_file(const char *path, unsigned char **buf, size_t *size,
  * 2.27). So a read past the end marks the file truncated and returns 0xFF
  * bytes, a run of 127 that soon ends any scanline (too long: stb stops
  * with an error; or stb takes the rest as flat pixels and stops at the
- * image's end). A file cut inside its last flat (unencoded) pixel may be
- * missed, since stb ignores a short read there; only narrow pictures
- * (under 8 pixels, checked by size below) are flat throughout. */
+ * image's end). Flat pictures are checked by their size before (stb would
+ * not tell a cut inside the last pixel). */
 typedef struct {
     char head[96];
     size_t head_len;
@@ -126,16 +125,21 @@ static icg_status decode(const unsigned char *buf, size_t size, const icg_rgbe_h
     rgbe_stream s = {.pixels = buf + h->pixels, .pixel_len = size - h->pixels};
     s.head_len = (size_t)snprintf(s.head, sizeof s.head, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y %d +X %d\n",
                                   h->height, h->width);
-    /* stb reads pictures narrower than 8 or wider than 32767 as flat RGBE,
-     * 4 bytes a pixel, exactly as Radiance writes those */
-    bool flat = h->width < 8 || h->width > 32767;
+    /* stb decodes a picture flat (4 bytes a pixel, no run-length encoding)
+     * when it is narrower than 8 or wider than 32767 pixels, or when its
+     * first scanline does not start with the run-length marker 2, 2, then
+     * the length below 32768; Radiance writes scanlines under 17 or over
+     * 32767 pixels flat. A flat picture's size is known. */
+    const unsigned char *p = s.pixels;
+    bool marker = s.pixel_len >= 4 && p[0] == 2 && p[1] == 2 && !(p[2] & 0x80);
+    bool flat = h->width < 8 || h->width > 32767 || !marker;
     if (flat && s.pixel_len / 4 / (size_t)h->width < (size_t)h->height)
         return icg_error_set(err, ICG_ERR_INPUT, "%s: truncated Radiance picture: %zu pixel bytes, %dx%d needs %zu",
                              path, s.pixel_len, h->width, h->height, (size_t)h->width * (size_t)h->height * 4);
     stbi_io_callbacks io = {stream_read, stream_skip, stream_eof};
-    int w = 0, hh = 0, comp = 0;
-    float *px = stbi_loadf_from_callbacks(&io, &s, &w, &hh, &comp, 3);
-    if (s.overrun || !px || w != h->width || hh != h->height) {
+    int got_w = 0, got_h = 0, comp = 0;
+    float *px = stbi_loadf_from_callbacks(&io, &s, &got_w, &got_h, &comp, 3);
+    if (s.overrun || !px || got_w != h->width || got_h != h->height) {
         stbi_image_free(px);
         if (s.overrun)
             return icg_error_set(err, ICG_ERR_INPUT, "%s: truncated Radiance picture: the pixels end early", path);

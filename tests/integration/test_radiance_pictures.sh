@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Radiance pictures as frames, against Radiance 6.0's own tools (pyradiance):
 # icgrid render -o F.hdr writes a picture Radiance reads (pvalue) with the
-# radiance of -o F.exr; icgrid diff and bfm read rpict's pictures, mixed
+# radiance of -o F.exr; icgrid reads rpict's pictures as pvalue does, also
+# narrow ones (flat, without run lengths); icgrid diff and bfm take them, mixed
 # with OpenEXR and from folders of .hdr and .pic; pfilt -e (EXPOSURE=) and
 # ra_xyze (XYZE) change what is stored but not the radiance icgrid reads;
 # a picture in another pixel order (pflip -v), an unknown output extension
@@ -33,6 +34,11 @@ expect() {
     fi
 }
 small() { expect "$1" "x >= 0 && x < 0.01" "$(field relative_rmse)"; }
+# the mean luminance of a picture as Radiance reads it, over icgrid's (from $tmp/out)
+pvalue_ratio() {
+    pvalue -h -H -o -d "$1" |
+        awk -v ours="$(field mean)" '{ s += 0.2126 * $1 + 0.7152 * $2 + 0.0722 * $3; n++ } END { print s / n / ours }'
+}
 
 # rpict's picture of the scene, and icgrid's as a picture and as OpenEXR
 (cd "$(dirname "$scene")" && oconv -f "$(basename "$scene")") >"$tmp/s.oct"
@@ -50,13 +56,18 @@ expect "rpict's mean luminance against icgrid's" "x > 0.9 && x < 1.1" \
     "$(awk '$1 == "mean" { print $2 / $3 }' "$tmp/out")"
 expect "rpict against icgrid, relative RMSE" "x > 0 && x < 0.2" "$(field relative_rmse)"
 
-# Radiance reads icgrid's picture as icgrid meant it: pvalue's mean luminance
+# Radiance reads icgrid's picture as icgrid meant it, and icgrid reads
+# narrow rpict pictures (written without run lengths) as Radiance does
 check "diff of icgrid's picture with itself" 0 "psnr            inf" \
     "$ICGRID" diff "$tmp/icgrid.hdr" "$tmp/icgrid.hdr"
-ours=$(field mean)
-pvalue -h -H -o -d "$tmp/icgrid.hdr" >"$tmp/pvalue.txt"
-theirs=$(awk '{ s += 0.2126 * $1 + 0.7152 * $2 + 0.0722 * $3; n++ } END { printf "%.9g", s / n }' "$tmp/pvalue.txt")
-expect "pvalue's mean of icgrid's picture" "x > 0.999 && x < 1.001" "$(awk -v a="$theirs" -v b="$ours" 'BEGIN { print a / b }')"
+expect "pvalue's mean of icgrid's picture" "x > 0.999 && x < 1.001" "$(pvalue_ratio "$tmp/icgrid.hdr")"
+for x in 5 12; do
+    # shellcheck disable=SC2046
+    rpict $(grep -m1 -- -v "$view") -x "$x" -y "$x" -ab 1 -aa 0 -ad 32 -lw 0 "$tmp/s.oct" >"$tmp/narrow.hdr"
+    check "diff of a $x pixels wide rpict picture" 0 "pixels          $((x * x))" \
+        "$ICGRID" diff "$tmp/narrow.hdr" "$tmp/narrow.hdr"
+    expect "pvalue's mean of a $x pixels wide rpict picture" "x > 0.999 && x < 1.001" "$(pvalue_ratio "$tmp/narrow.hdr")"
+done
 
 # EXPOSURE=: pfilt -e 2 doubles what is stored, -e 0.37 rounds it anew
 for e in 2 0.37; do

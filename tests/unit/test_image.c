@@ -1024,6 +1024,25 @@ static void rgbe_read_takes_rpicts_header_and_one_without_format(void **state)
     }
 }
 
+static void rgbe_read_takes_flat_scanlines_where_stb_expects_run_lengths(void **state)
+{
+    /* Radiance writes scanlines of 8 to 16 pixels flat too */
+    const char *path = file_in(state, "flat12.hdr");
+    unsigned char px[12 * 2 * 4];
+    for (size_t i = 0; i < sizeof px; i++)
+        px[i] = (unsigned char)(i % 4 == 3 ? 130 : i % 4 == 0 ? 128 + i / 4 : 3 * i);
+    write_radiance(path, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe", "-Y 2 +X 12", px, sizeof px);
+    icg_image img;
+    icg_error err;
+    assert_int_equal(icg_image_read(&img, path, &err), ICG_OK);
+    for (int i = 0; i < 24; i++)
+        for (int c = 0; c < 3; c++)
+            assert_relative(radiance_value(px + 4 * i, c), img.rgb[3 * i + c], 1e-6);
+    icg_image_free(&img);
+    write_radiance(path, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe", "-Y 2 +X 12", px, sizeof px - 1);
+    read_expecting(path, ICG_ERR_INPUT, "truncated");
+}
+
 static void image_read_tells_formats_apart_by_content_not_name(void **state)
 {
     const char *exr = file_in(state, "is_exr.hdr");
@@ -1191,6 +1210,7 @@ int main(void)
         T(rgbe_read_divides_each_channel_by_its_colour_correction),
         T(rgbe_read_converts_xyze_to_radiance_rgb),
         T(rgbe_read_takes_rpicts_header_and_one_without_format),
+        T(rgbe_read_takes_flat_scanlines_where_stb_expects_run_lengths),
         T(image_read_tells_formats_apart_by_content_not_name),
         T(image_write_goes_by_the_extension),
         T(rgbe_read_refuses_a_truncated_file),
