@@ -6,10 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* A side longer than this is a typo or a corrupt file header, not a frame
- * anyone renders; refusing it early keeps w*h*channels far from overflow. */
-#define IMAGE_MAX_SIDE 65536
-
 static size_t pixel_count(const icg_image *img)
 {
     return (size_t)img->width * (size_t)img->height;
@@ -18,9 +14,9 @@ static size_t pixel_count(const icg_image *img)
 icg_status icg_image_init(icg_image *img, int width, int height, icg_error *err)
 {
     memset(img, 0, sizeof *img);
-    if (width < 1 || height < 1 || width > IMAGE_MAX_SIDE || height > IMAGE_MAX_SIDE)
+    if (width < 1 || height < 1 || width > ICG_IMAGE_MAX_SIDE || height > ICG_IMAGE_MAX_SIDE)
         return icg_error_set(err, ICG_ERR_INPUT, "image size %dx%d is out of range (1 to %d a side)",
-                             width, height, IMAGE_MAX_SIDE);
+                             width, height, ICG_IMAGE_MAX_SIDE);
     img->width = width;
     img->height = height;
     img->rgb = calloc(pixel_count(img) * 3, sizeof *img->rgb);

@@ -20,6 +20,10 @@ typedef struct {
 
 #define ICG_IMAGE_MAX_LAYERS 8
 
+/* A side longer than this is a typo or a corrupt file header, not a frame
+ * anyone renders; refusing it early keeps w*h*channels far from overflow. */
+#define ICG_IMAGE_MAX_SIDE 65536
+
 typedef struct {
     int width, height;
     float *rgb;         /* width*height*3 linear radiance, row-major, top row first */

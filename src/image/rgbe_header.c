@@ -139,9 +139,9 @@ static icg_status resolution(const line_span *line, const char *path, icg_rgbe_h
                              "%s: pixel order '%s' is not supported: only -Y H +X W (top row first, as rpict "
                              "writes)",
                              path, shown);
-    if (n1 < 1 || n2 < 1 || n1 > ICG_RGBE_MAX_SIDE || n2 > ICG_RGBE_MAX_SIDE)
+    if (n1 < 1 || n2 < 1 || n1 > ICG_IMAGE_MAX_SIDE || n2 > ICG_IMAGE_MAX_SIDE)
         return icg_error_set(err, ICG_ERR_INPUT, "%s: picture size %ldx%ld is out of range (1 to %d a side)", path,
-                             n2, n1, ICG_RGBE_MAX_SIDE);
+                             n2, n1, ICG_IMAGE_MAX_SIDE);
     h->height = (int)n1;
     h->width = (int)n2;
     return ICG_OK;

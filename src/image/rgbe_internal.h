@@ -8,9 +8,6 @@
 
 #include "image.h"
 
-/* The side limit of icg_image_init; a larger one is a corrupt header. */
-#define ICG_RGBE_MAX_SIDE 65536
-
 /* What the header says about the pixels that follow it. */
 typedef struct {
     bool xyz;              /* FORMAT=32-bit_rle_xyze: CIE XYZ, not RGB */
