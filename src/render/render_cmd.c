@@ -60,7 +60,7 @@ static const option_info options[] = {
     {"--coarse-shadows", NULL, 1, "0|1", "1: a light whose first 4 x 4 pieces and corners agree is taken as wholly blocked or visible, so only penumbrae trace every piece; 0: trace every piece (references; default 1)", 0},
     {"--seed", NULL, 1, "S", "another set of random streams and light positions (default 0)", 0},
     {"-n", "--threads", 1, "N", "threads (default: every core); the image does not depend on it", 0},
-    {"-o", "--output", 1, "FILE.exr", "output OpenEXR frame (half RGB); prepass: the pixels traced, the rest black", 0},
+    {"-o", "--output", 1, "FILE", "output frame: .exr OpenEXR (half RGB, --aov layers), .hdr or .pic Radiance picture (RGBE); prepass: the pixels traced, the rest black", 0},
     {"--stop-ratio", NULL, 1, "R", "stop when level-0 cache hits reach R x misses (default 10)", ONLY_PREPASS},
     {"--base-rays", NULL, 1, "N", "trace at least N primary rays before the stop rule applies (default 128)", ONLY_PREPASS},
     {"--preview", NULL, 1, "FILE.png", "the traced pixels (the rest dark blue), tone-mapped", ONLY_PREPASS},
@@ -506,6 +506,8 @@ static int run(int argc, char **argv, bool prepass)
     if (!st)
         st = icg_path_check_writable(a.output, "output", &err);
     if (!st)
+        st = icg_image_check_output(a.output, a.render.aovs != 0, &err);
+    if (!st)
         st = icg_path_check_writable(a.png, "--png", &err);
     if (!st)
         st = icg_path_check_writable(a.stats, "--stats", &err);
@@ -539,7 +541,7 @@ static int run(int argc, char **argv, bool prepass)
         st = render(&a, scene, cache, w, h, &img, &rs, &traced, &err);
     }
     if (!st && a.output)
-        st = icg_image_write_exr(&img, a.output, &err);
+        st = icg_image_write(&img, a.output, &err);
     if (!st && a.preview)
         st = write_preview(&a, &img, traced, &err);
     free(traced);
