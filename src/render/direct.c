@@ -44,6 +44,10 @@ typedef struct {
 /* One light as the point sees it. */
 typedef struct {
     int light, ku, kv;
+    float inv_pieces;     /* 1 / (ku kv) */
+    uint64_t pattern;     /* camera quality: the hash the positions on this light come from */
+    bool shuffled;        /* perm_u, perm_v are set */
+    unsigned char perm_u[ICG_MAX_PIECES_PER_SIDE], perm_v[ICG_MAX_PIECES_PER_SIDE];
     double psa;           /* projected solid angle: closed form, or an estimate */
     bool exact;           /* psa is the closed form */
     float potential[3];   /* unoccluded contribution */
@@ -55,6 +59,7 @@ struct icg_direct_scratch {
     source *sources;
     int capacity;
     piece pieces[MAX_PIECES];
+    int order[MAX_PIECES];
 };
 
 icg_status icg_direct_scratch_create(icg_direct_scratch **scratch, int light_count, icg_error *err)
@@ -112,19 +117,44 @@ void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, const fl
     tr[0] = tr[1] = tr[2] = 0;
 }
 
-/* Where in its piece a sample lies: fixed on the light at camera quality
- * (a hash of the light, the piece and the pattern), else from the path's
- * stream; -dj scales the offset from the piece's centre (0: the centre). */
-static void jitter(const icg_integrator *in, icg_path *path, const icg_direct_query *q, int light, int ku, int kv,
-                   int iu, int iv, float *ju, float *jv)
+/* Correlated multi-jittered positions (Chiu, Shirley and Wang 1994; Kensler
+ * 2013) at camera quality: besides one point in each of the ku x kv pieces,
+ * their u and v are each spread over ku kv distinct strata, so an occluder's
+ * edge along either side of the light uncovers the points one at a time
+ * (ku kv even steps across a penumbra, not ku rows). The permutations and
+ * offsets are a hash of the light and the pattern: fixed on the light. */
+static void multi_jitter_setup(source *src)
+{
+    int n[2] = {src->kv, src->ku};
+    uint64_t h = src->pattern;
+    for (int axis = 0; axis < 2; axis++) {
+        unsigned char *perm = axis == 0 ? src->perm_u : src->perm_v;
+        for (int i = 0; i < n[axis]; i++)
+            perm[i] = (unsigned char)i;
+        for (int i = n[axis] - 1; i > 0; i--) { /* Fisher and Yates */
+            h = icg_hash_mix(h + 0x9e3779b97f4a7c15ULL);
+            int j = (int)(h % (uint64_t)(i + 1));
+            unsigned char t = perm[i];
+            perm[i] = perm[j], perm[j] = t;
+        }
+    }
+    src->shuffled = true;
+}
+
+/* Where in its piece a sample lies: multi-jittered and fixed on the light at
+ * camera quality, else from the path's stream; -dj scales the offset from
+ * the piece's centre (0: the centre, Radiance's -dj 0). */
+static void jitter(const icg_integrator *in, icg_path *path, const icg_direct_query *q, source *src, int iu,
+                   int iv, float *ju, float *jv)
 {
     float a, b;
     if (q->fine) {
-        uint64_t h = icg_hash_mix(((uint64_t)q->pattern << 32) ^ ((uint64_t)(uint32_t)light << 8) ^
-                                  (uint64_t)(ku * 17 + kv));
-        h = icg_hash_mix(h ^ ((uint64_t)iu << 16) ^ (uint64_t)iv);
-        a = (float)(h >> 40) * (1.0f / 16777216.0f);
-        b = (float)((h >> 8) & 0xffffff) * (1.0f / 16777216.0f);
+        if (!src->shuffled)
+            multi_jitter_setup(src);
+        uint64_t h = icg_hash_mix(src->pattern ^ ((uint64_t)iu << 16) ^ (uint64_t)iv);
+        float xa = (float)(h >> 40) * (1.0f / 16777216.0f), xb = (float)((h >> 8) & 0xffffff) * (1.0f / 16777216.0f);
+        a = ((float)src->perm_u[iv] + xa) / (float)src->kv;
+        b = ((float)src->perm_v[iu] + xb) / (float)src->ku;
     } else {
         a = icg_rng_float(&path->rng);
         b = icg_rng_float(&path->rng);
@@ -135,16 +165,16 @@ static void jitter(const icg_integrator *in, icg_path *path, const icg_direct_qu
 }
 
 /* The point in piece (iu, iv) of source src, its share and its glossy weight. */
-static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_direct_query *q, const source *src,
+static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_direct_query *q, source *src,
                            const float above[3], const icg_surface *sf, int iu, int iv, piece *pc)
 {
     float ju, jv;
-    jitter(in, path, q, src->light, src->ku, src->kv, iu, iv, &ju, &jv);
+    jitter(in, path, q, src, iu, iv, &ju, &jv);
     icg_light_sample ls;
     pc->state = 1;
     pc->share = pc->spec = 0;
     if (!icg_light_sample_piece(in->scene, src->light, above, src->ku, src->kv, iu, iv, ju, jv, &ls) ||
-        !(ls.pdf_solid_angle > 0))
+        !(ls.solid_angle > 0))
         return;
     float cos_i = dot3(ls.dir, sf->ns);
     if (cos_i <= 0 || dot3(ls.dir, sf->ng) <= 0)
@@ -153,18 +183,46 @@ static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_d
     pc->dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - in->offset;
     if (!(pc->dist > 0))
         return;
-    pc->share = cos_i / ls.pdf_solid_angle / (float)(src->ku * src->kv);
+    pc->share = cos_i * ls.solid_angle * src->inv_pieces;
     if (sf->glossy)
         pc->spec = sf->rspec * icg_ward(sf->wo, ls.dir, sf->ns, sf->alpha2) * pc->share;
 }
 
-static void piece_trace(const icg_integrator *in, icg_path *path, const float above[3], piece *pc)
+/* The shadow rays of pieces pcs[idx[0..n)] whose geometry is known, 16 at
+ * a time: they leave one point for one light, so Embree traverses them
+ * together. In a scene with glass a blocked ray is followed through it. */
+static void trace_pieces(const icg_integrator *in, icg_path *path, const float above[3], piece *pcs, const int *idx,
+                         int n)
 {
-    pc->state = 2;
-    if (pc->share > 0)
-        icg_shadow_transmittance(in, path, above, pc->dir, pc->dist, pc->tr);
-    else
-        pc->tr[0] = pc->tr[1] = pc->tr[2] = 0;
+    int batch[ICG_SHADOW_PACKET], m = 0;
+    for (int i = 0; i <= n; i++) {
+        piece *pc = i < n ? &pcs[idx[i]] : NULL;
+        if (pc && pc->state == 1) {
+            pc->state = 2;
+            if (pc->share > 0 || pc->spec > 0)
+                batch[m++] = idx[i];
+            else
+                pc->tr[0] = pc->tr[1] = pc->tr[2] = 0;
+        }
+        if (m == ICG_SHADOW_PACKET || (i == n && m > 0)) {
+            float dir[ICG_SHADOW_PACKET][3], dist[ICG_SHADOW_PACKET];
+            bool blocked[ICG_SHADOW_PACKET];
+            for (int j = 0; j < m; j++) {
+                memcpy(dir[j], pcs[batch[j]].dir, sizeof dir[j]);
+                dist[j] = pcs[batch[j]].dist;
+            }
+            icg_scene_occluded_packet(in->scene, m, above, (const float(*)[3])dir, dist, blocked);
+            path->counts->shadow += (uint64_t)m;
+            for (int j = 0; j < m; j++) {
+                piece *b = &pcs[batch[j]];
+                if (blocked[j] && in->has_glass)
+                    icg_shadow_transmittance(in, path, above, b->dir, b->dist, b->tr);
+                else
+                    b->tr[0] = b->tr[1] = b->tr[2] = blocked[j] ? 0.0f : 1.0f;
+            }
+            m = 0;
+        }
+    }
 }
 
 /* The coarse test's index along a side of k pieces: m of `count` spread
@@ -237,7 +295,7 @@ static bool coarse_agree(const piece *pcs, const int *idx, int n, bool *blocked,
 
 /* What light src sends towards wo, with its shadows. */
 static void light_contribution(const icg_integrator *in, icg_path *path, const icg_direct_query *q,
-                               const source *src, const float above[3], const icg_surface *sf, float out[3])
+                               source *src, const float above[3], const icg_surface *sf, float out[3])
 {
     piece *pcs = path->scratch->pieces;
     int ku = src->ku, kv = src->kv, n = ku * kv;
@@ -250,8 +308,8 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
             int iu = coarse_index(a, cu, ku), iv = coarse_index(b, cv, kv), p = iv * ku + iu;
             coarse[nc++] = p;
             piece_geometry(in, path, q, src, above, sf, iu, iv, &pcs[p]);
-            piece_trace(in, path, above, &pcs[p]);
         }
+    trace_pieces(in, path, above, pcs, coarse, nc);
     bool blocked = false;
     float vis[3] = {1, 1, 1};
     bool agreed = nc < n && in->opt->coarse_shadows && coarse_agree(pcs, coarse, nc, &blocked, vis) &&
@@ -260,15 +318,19 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
         return;
     /* the rest of the pieces: geometry where it is needed, rays unless agreed */
     bool need_geometry = !agreed || !src->exact || sf->glossy;
+    int *rest = path->scratch->order, nr = 0;
+    for (int p = 0; p < n && need_geometry; p++)
+        if (pcs[p].state == 0) {
+            piece_geometry(in, path, q, src, above, sf, p % ku, p / ku, &pcs[p]);
+            rest[nr++] = p;
+        }
+    if (!agreed)
+        trace_pieces(in, path, above, pcs, rest, nr);
     double share = 0, seen[3] = {0, 0, 0}, spec[3] = {0, 0, 0};
     for (int p = 0; p < n; p++) {
         piece *pc = &pcs[p];
-        if (pc->state == 0 && need_geometry)
-            piece_geometry(in, path, q, src, above, sf, p % ku, p / ku, pc);
         if (pc->state == 0)
             continue;
-        if (pc->state == 1 && !agreed)
-            piece_trace(in, path, above, pc);
         const float *tr = pc->state == 2 && !agreed ? pc->tr : vis;
         share += pc->share;
         for (int k = 0; k < 3; k++) {
@@ -297,6 +359,10 @@ static bool source_potential(const icg_integrator *in, const icg_direct_query *q
                          &src->kv);
     else
         icg_light_pieces(in->scene, light, above, opt->source_subdivision, OTHER_MAX_SIDE, &src->ku, &src->kv);
+    src->inv_pieces = 1.0f / (float)(src->ku * src->kv);
+    src->shuffled = false;
+    src->pattern = icg_hash_mix(((uint64_t)q->pattern << 32) ^ ((uint64_t)(uint32_t)light << 8) ^
+                                (uint64_t)(src->ku * 17 + src->kv));
     src->exact = icg_light_projected_solid_angle(in->scene, light, above, sf->ns, &src->psa);
     float spec = 0;
     if (!src->exact || sf->glossy) {
@@ -305,12 +371,12 @@ static bool source_potential(const icg_integrator *in, const icg_direct_query *q
         for (int i = 0; i < 4; i++) {
             icg_light_sample ls;
             if (!icg_light_sample_piece(in->scene, light, above, 2, 2, i % 2, i / 2, 0.5f, 0.5f, &ls) ||
-                !(ls.pdf_solid_angle > 0))
+                !(ls.solid_angle > 0))
                 continue;
             float cos_i = dot3(ls.dir, sf->ns);
             if (cos_i <= 0)
                 continue;
-            double s = cos_i / ls.pdf_solid_angle / 4;
+            double s = cos_i * ls.solid_angle / 4;
             share += s;
             if (sf->glossy)
                 lobe += sf->rspec * icg_ward(sf->wo, ls.dir, sf->ns, sf->alpha2) * s;
@@ -353,7 +419,8 @@ void icg_direct_light(const icg_integrator *in, icg_path *path, const float abov
     for (int i = count - 1; i >= 0; i--)
         srcs[i].tail = tail += srcs[i].brightness;
     const icg_render_options *opt = in->opt;
-    int ahead = (int)(pow((double)count, opt->source_certainty) + 0.5); /* Radiance's nshadcheck */
+    /* Radiance's nshadcheck; with no more lights than are always tested it does not matter */
+    int ahead = count <= MIN_TESTED ? count : (int)(pow((double)count, opt->source_certainty) + 0.5);
     float threshold = opt->source_threshold / fmaxf(q->weight, 1e-6f);
     float found[3] = {0, 0, 0};
     double tested_potential = 0, tested_found = 0;

@@ -212,3 +212,28 @@ void icg_scene_intersect_packet(const icg_scene *s, int count, const float (*org
                  rh.hit.v[i], ng, &hits[i]);
     }
 }
+
+void icg_scene_occluded_packet(const icg_scene *s, int count, const float org[3], const float (*dir)[3],
+                               const float *tfar, bool *blocked)
+{
+    struct RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    _Alignas(64) struct RTCRay16 r;
+    _Alignas(64) int valid[ICG_SHADOW_PACKET];
+    for (int i = 0; i < ICG_SHADOW_PACKET; i++) {
+        int j = i < count ? i : 0;
+        valid[i] = i < count ? -1 : 0;
+        r.org_x[i] = org[0], r.org_y[i] = org[1], r.org_z[i] = org[2];
+        r.dir_x[i] = dir[j][0], r.dir_y[i] = dir[j][1], r.dir_z[i] = dir[j][2];
+        r.tnear[i] = 0;
+        r.tfar[i] = tfar[j];
+        r.time[i] = 0;
+        r.mask[i] = 0xffffffffu;
+        r.id[i] = (unsigned)i;
+        r.flags[i] = 0;
+    }
+    rtcOccluded16(valid, s->rtc, &ctx, &r);
+    for (int i = 0; i < count; i++)
+        blocked[i] = r.tfar[i] < 0;
+}

@@ -106,7 +106,7 @@ static void cone_direction(const float axis[3], float cos_max, float s, float t,
     icg_onb_to_world(axis, x * scale, y * scale, cos_t, dir);
 }
 
-/* From pos towards ls->pos, with the pdf of uniform area sampling. */
+/* From pos towards ls->pos, for uniform sampling by area. */
 static bool towards_area_point(const float pos[3], const float normal[3], float area, icg_light_sample *ls)
 {
     float d[3] = {ls->pos[0] - pos[0], ls->pos[1] - pos[1], ls->pos[2] - pos[2]};
@@ -114,13 +114,14 @@ static bool towards_area_point(const float pos[3], const float normal[3], float 
     if (!(dist2 > 0))
         return false;
     ls->distance = sqrtf(dist2);
+    float inv = 1 / ls->distance;
     for (int k = 0; k < 3; k++)
-        ls->dir[k] = d[k] / ls->distance;
+        ls->dir[k] = d[k] * inv;
     /* the emitting side is the side the normal points to */
     float cos_light = -(ls->dir[0] * normal[0] + ls->dir[1] * normal[1] + ls->dir[2] * normal[2]);
     if (cos_light <= 1e-7f)
         return false;
-    ls->pdf_solid_angle = dist2 / (area * cos_light);
+    ls->solid_angle = area * cos_light * inv * inv;
     return true;
 }
 
@@ -129,14 +130,12 @@ bool icg_light_sample_piece(const icg_scene *s, int light, const float pos[3], i
 {
     const icg_light *l = &s->lights[light];
     float u = ((float)iu + ju) / (float)ku, v = ((float)iv + jv) / (float)kv;
-    memset(ls, 0, sizeof *ls);
-    memcpy(ls->radiance, s->materials[l->material].color, sizeof ls->radiance);
     float dist, sin_a;
     if (l->kind == ICG_LIGHT_DISTANT) {
         const icg_distant *d = &s->distants[l->index];
         cone_direction(d->dir, d->cos_half_angle, u, v, ls->dir);
         ls->distance = INFINITY;
-        ls->pdf_solid_angle = 1 / d->solid_angle;
+        ls->solid_angle = d->solid_angle;
         return true;
     }
     if (l->kind == ICG_LIGHT_TRIANGLE || l->kind == ICG_LIGHT_PARALLELOGRAM) {
@@ -158,7 +157,7 @@ bool icg_light_sample_piece(const icg_scene *s, int light, const float pos[3], i
         ls->distance = along - half;
         for (int k = 0; k < 3; k++)
             ls->pos[k] = pos[k] + ls->distance * ls->dir[k];
-        ls->pdf_solid_angle = 1 / (2 * (float)M_PI * (1 - cos_max));
+        ls->solid_angle = 2 * (float)M_PI * (1 - cos_max);
         return ls->distance > 0 && cos_max < 1;
     }
     float normal[3];

@@ -121,6 +121,13 @@ bool icg_scene_intersect(const icg_scene *scene, const float org[3], const float
 bool icg_scene_occluded(const icg_scene *scene, const float org[3], const float dir[3],
                         float tnear, float tfar);
 
+/* Shadow rays from one point, up to ICG_SHADOW_PACKET at once (the pieces
+ * of one light: coherent, so Embree traverses them together): blocked[i]
+ * tells whether anything lies along dir[i] within (0, tfar[i]). */
+#define ICG_SHADOW_PACKET 16
+void icg_scene_occluded_packet(const icg_scene *scene, int count, const float org[3], const float (*dir)[3],
+                               const float *tfar, bool *blocked);
+
 /* Packet of up to ICG_PACKET rays traced together (coherent camera rays). */
 #define ICG_PACKET 8
 void icg_scene_intersect_packet(const icg_scene *scene, int count,
@@ -139,16 +146,16 @@ void icg_light_pieces(const icg_scene *scene, int light, const float pos[3], flo
 
 /* A point on light `light` for shading point `pos`: in piece (iu, iv) of a
  * ku x kv cut, at offsets (ju, jv) in [0, 1) within the piece (0.5, 0.5 is
- * its centre). `pdf_solid_angle` is that of sampling the whole light
- * uniformly (by area, or by solid angle for spheres and distant sources);
- * each piece holds 1 / (ku kv) of it. False when the point cannot send
- * light to pos (behind the emitting side, or pos on the light). */
+ * its centre). `solid_angle` is the reciprocal of the pdf (per steradian)
+ * of sampling the whole light uniformly (by area, or by solid angle for
+ * spheres and distant sources); each piece holds 1 / (ku kv) of it. False
+ * when the point cannot send light to pos (behind the emitting side, or pos
+ * on the light). */
 typedef struct {
     float pos[3];        /* point on the light (distant: unused) */
     float dir[3];        /* unit direction from the shading point to the light */
     float distance;      /* to the point (distant: INFINITY) */
-    float pdf_solid_angle; /* with respect to solid angle at the shading point */
-    float radiance[3];   /* emitted towards the shading point */
+    float solid_angle;   /* 1 / pdf: the light's solid angle if it all looked like this point */
 } icg_light_sample;
 
 bool icg_light_sample_piece(const icg_scene *scene, int light, const float pos[3], int ku, int kv, int iu, int iv,
