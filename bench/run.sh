@@ -18,3 +18,6 @@ echo "== bench/merge: icgrid merge of 4 shards of 2.5 x 10^6 records =="
 echo
 echo "== bench/icache: cache vs brute force vs Radiance =="
 ICGRID=${ICGRID:-$PWD/bin/icgrid} TOOLS=${TOOLS:-$PWD/$BUILD/tools} bench/icache.sh
+echo
+echo "== bench/frames: time per frame before and after the steady direct light, and rpict =="
+ICGRID=${ICGRID:-$PWD/bin/icgrid} BUILD=$BUILD bench/frames.sh

@@ -247,10 +247,9 @@ static void weigh(void *arg, const icg_record *rec)
         l->sum[k] += w * irr[k];
 }
 
-bool icg_cache_lookup(icg_cache *c, int level, const float pos[3], const float normal[3], float irradiance[3])
+/* The interpolated irradiance, or false when no record is usable. */
+static bool interpolate(icg_cache *c, int level, const float pos[3], const float normal[3], float irradiance[3])
 {
-    if (level < 0 || level >= c->level_count)
-        return false;
     lookup_ctx l = {pos, normal, icg_cache_level_accuracy(c, level), 0, {0, 0, 0}, NULL};
     icg_octree_visit(&c->levels[level], pos, weigh, &l);
     if (l.exact) {
@@ -259,11 +258,29 @@ bool icg_cache_lookup(icg_cache *c, int level, const float pos[3], const float n
         for (int k = 0; k < 3; k++)
             irradiance[k] = (float)(l.sum[k] / l.weight_sum);
     } else {
-        atomic_fetch_add_explicit(&c->levels[level].misses, 1, memory_order_relaxed);
         return false;
     }
-    atomic_fetch_add_explicit(&c->levels[level].hits, 1, memory_order_relaxed);
     return true;
+}
+
+bool icg_cache_lookup(icg_cache *c, int level, const float pos[3], const float normal[3], float irradiance[3])
+{
+    if (level < 0 || level >= c->level_count)
+        return false;
+    bool hit = interpolate(c, level, pos, normal, irradiance);
+    atomic_fetch_add_explicit(hit ? &c->levels[level].hits : &c->levels[level].misses, 1, memory_order_relaxed);
+    return hit;
+}
+
+void icg_cache_add_stats(icg_cache *c, icg_level_stats *counts)
+{
+    for (int l = 0; l < c->level_count; l++) {
+        if (counts[l].hits)
+            atomic_fetch_add_explicit(&c->levels[l].hits, counts[l].hits, memory_order_relaxed);
+        if (counts[l].misses)
+            atomic_fetch_add_explicit(&c->levels[l].misses, counts[l].misses, memory_order_relaxed);
+        counts[l].hits = counts[l].misses = 0;
+    }
 }
 
 typedef struct {
@@ -311,9 +328,17 @@ icg_status icg_cache_compute(icg_cache *c, int level, const float pos[3], const 
 }
 
 icg_status icg_cache_irradiance(icg_cache *c, int level, const float pos[3], const float normal[3], float weight,
-                                icg_trace_fn trace, void *user, icg_rng *rng, float irradiance[3], icg_error *err)
+                                icg_trace_fn trace, void *user, icg_rng *rng, float irradiance[3],
+                                icg_level_stats *counts, icg_error *err)
 {
-    if (icg_cache_lookup(c, level, pos, normal, irradiance))
-        return ICG_OK;
+    if (!counts) {
+        if (icg_cache_lookup(c, level, pos, normal, irradiance))
+            return ICG_OK;
+    } else if (level >= 0 && level < c->level_count) {
+        bool hit = interpolate(c, level, pos, normal, irradiance);
+        hit ? counts[level].hits++ : counts[level].misses++;
+        if (hit)
+            return ICG_OK;
+    }
     return icg_cache_compute(c, level, pos, normal, weight, trace, user, rng, irradiance, err);
 }

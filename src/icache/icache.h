@@ -96,10 +96,16 @@ icg_status icg_cache_compute(icg_cache *cache, int level, const float pos[3], co
                              float weight, icg_trace_fn trace, void *user, icg_rng *rng,
                              float irradiance[3], icg_error *err);
 
-/* Lookup, and compute on a miss. */
+/* Lookup, and compute on a miss. `counts` (one entry a level, or NULL)
+ * takes the hit or miss instead of the cache's shared counters: a thread
+ * that keeps its own and hands them over now and then (icg_cache_add_stats)
+ * writes nothing shared on a lookup. */
 icg_status icg_cache_irradiance(icg_cache *cache, int level, const float pos[3], const float normal[3],
                                 float weight, icg_trace_fn trace, void *user, icg_rng *rng,
-                                float irradiance[3], icg_error *err);
+                                float irradiance[3], icg_level_stats *counts, icg_error *err);
+
+/* Adds counts[0 .. -ab) to the cache's counters and zeroes them. */
+void icg_cache_add_stats(icg_cache *cache, icg_level_stats *counts);
 
 /* Inserts a finished record (from a file or a merge). Thread-safe. */
 icg_status icg_cache_insert(icg_cache *cache, const icg_record *rec, icg_error *err);

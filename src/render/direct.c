@@ -211,7 +211,11 @@ static void trace_pieces(const icg_integrator *in, icg_path *path, const float a
                 memcpy(dir[j], pcs[batch[j]].dir, sizeof dir[j]);
                 dist[j] = pcs[batch[j]].dist;
             }
-            icg_scene_occluded_packet(in->scene, m, above, (const float(*)[3])dir, dist, blocked);
+            if (m <= 2) /* a packet's traversal costs more than two single rays */
+                for (int j = 0; j < m; j++)
+                    blocked[j] = icg_scene_occluded(in->scene, above, dir[j], 0, dist[j]);
+            else
+                icg_scene_occluded_packet(in->scene, m, above, (const float(*)[3])dir, dist, blocked);
             path->counts->shadow += (uint64_t)m;
             for (int j = 0; j < m; j++) {
                 piece *b = &pcs[batch[j]];
@@ -312,8 +316,10 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
     trace_pieces(in, path, above, pcs, coarse, nc);
     bool blocked = false;
     float vis[3] = {1, 1, 1};
+    /* the corners only at camera quality: elsewhere a missed sliver is
+     * averaged away with the hundreds of rays of a cache record */
     bool agreed = nc < n && in->opt->coarse_shadows && coarse_agree(pcs, coarse, nc, &blocked, vis) &&
-                  corners_agree(in, path, src, above, sf, blocked);
+                  (!q->fine || corners_agree(in, path, src, above, sf, blocked));
     if (agreed && blocked)
         return;
     /* the rest of the pieces: geometry where it is needed, rays unless agreed */

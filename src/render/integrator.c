@@ -153,7 +153,7 @@ static void shade_indirect(const icg_integrator *in, icg_path *path, const icg_h
         icg_rng saved = path->rng;
         icg_rng_seed_point(&path->rng, hit->pos, ((uint64_t)in->opt->seed << 16) ^ (uint64_t)(SALT_RECORD + 16 * level));
         icg_status s = icg_cache_irradiance(in->cache, level, hit->pos, ns, st->weight, trace_for_record, &rt,
-                                            &path->rng, irr, path->err);
+                                            &path->rng, irr, path->cache_counts, path->err);
         path->rng = saved;
         if (s != ICG_OK)
             path->failed = true;

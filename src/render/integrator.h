@@ -10,8 +10,10 @@
 #include "base/rng.h"
 #include "render.h"
 
+/* One thread's ray counts, on a cache line of their own (threads that
+ * shared one spent their time passing it back and forth). */
 typedef struct {
-    uint64_t camera, shadow, diffuse, specular;
+    _Alignas(64) uint64_t camera, shadow, diffuse, specular;
 } icg_ray_counts;
 
 /* Shared, read-only during a render. */
@@ -40,6 +42,7 @@ typedef struct {
     icg_rng rng;         /* reseeded from each surface point that decides something (rng.h) */
     icg_ray_counts *counts;
     icg_direct_scratch *scratch; /* the thread's working memory for direct light */
+    icg_level_stats *cache_counts; /* the thread's cache hits and misses, a level each */
     icg_error *err;      /* where a failure (out of memory in the cache) is told */
     bool failed;
     uint32_t pattern;    /* which fixed light positions camera-quality points use */

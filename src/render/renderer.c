@@ -26,6 +26,7 @@ typedef struct {
     icg_ray_counts *counts;   /* one per thread */
     icg_error *errors;        /* one per thread */
     icg_direct_scratch **scratch; /* one per thread */
+    icg_level_stats **cache_counts; /* one array of -ab per thread, handed to the cache after each unit */
     atomic_int failed;        /* a thread failed: the others stop */
     const icg_pixel_schedule *schedule; /* pass 1: pixels in this order, or NULL: tiles */
     atomic_int stopped;       /* the schedule's stop rule fired */
@@ -89,6 +90,7 @@ static bool render_pixel(frame_job *job, int px, int py, int thread)
             paths[i].err = &job->errors[thread];
             paths[i].failed = false;
             paths[i].scratch = job->scratch[thread];
+            paths[i].cache_counts = job->cache_counts[thread];
             /* sample s of every pixel uses the same fixed light positions */
             paths[i].pattern = (uint32_t)icg_hash_mix(opt->seed * 0x9e3779b97f4a7c15ULL + (uint64_t)(s0 + i));
             icg_rng_seed_sample(&paths[i].rng, opt->seed, pixel, (uint64_t)(s0 + i));
@@ -137,6 +139,13 @@ static bool render_pixel(frame_job *job, int px, int py, int thread)
     return true;
 }
 
+/* The thread's cache hits and misses so far, into the cache's counters. */
+static void hand_over_counts(frame_job *job, int thread)
+{
+    if (job->in->cache)
+        icg_cache_add_stats(job->in->cache, job->cache_counts[thread]);
+}
+
 static void render_tile(frame_job *job, int tile, int thread)
 {
     int tx = tile % job->tiles_x, ty = tile / job->tiles_x;
@@ -147,6 +156,7 @@ static void render_tile(frame_job *job, int tile, int thread)
         for (int px = x0; px < x1; px++)
             if (!render_pixel(job, px, py, thread))
                 return;
+    hand_over_counts(job, thread);
     icg_progress_add(&job->progress, (uint64_t)(x1 - x0) * (uint64_t)(y1 - y0));
 }
 
@@ -162,6 +172,7 @@ static void render_chunk(frame_job *job, int unit, int thread)
         if (sc->traced)
             sc->traced[p] = 1;
     }
+    hand_over_counts(job, thread); /* the stop rule reads the cache's counters */
     uint64_t done = atomic_fetch_add(&job->pixels_done, end - begin) + (end - begin);
     icg_progress_add(&job->progress, end - begin);
     if (sc->stop && sc->stop(sc->user, done))
@@ -185,6 +196,7 @@ static void render_unit(frame_job *job, int unit, int thread)
         render_tile(job, unit, thread);
 }
 
+
 static void *worker(void *arg)
 {
     worker_arg *w = arg;
@@ -198,6 +210,9 @@ static void free_job(frame_job *job, int threads)
 {
     for (int t = 0; job->scratch && t < threads; t++)
         icg_direct_scratch_free(job->scratch[t]);
+    for (int t = 0; job->cache_counts && t < threads; t++)
+        free(job->cache_counts[t]);
+    free(job->cache_counts);
     free(job->scratch);
     free(job->counts);
     free(job->errors);
@@ -260,17 +275,27 @@ icg_status icg_render_scheduled(const icg_scene *scene, const icg_view *view, in
     int threads = opt->threads > 0 ? opt->threads : core_count();
     if (threads > job.tile_count)
         threads = job.tile_count;
-    job.counts = calloc((size_t)threads, sizeof *job.counts);
+    job.counts = aligned_alloc(64, (size_t)threads * sizeof *job.counts);
+    if (job.counts)
+        memset(job.counts, 0, (size_t)threads * sizeof *job.counts);
     job.errors = calloc((size_t)threads, sizeof *job.errors);
     job.scratch = calloc((size_t)threads, sizeof *job.scratch);
+    job.cache_counts = calloc((size_t)threads, sizeof *job.cache_counts);
     atomic_store(&job.failed, 0);
     pthread_t *tids = calloc((size_t)threads, sizeof *tids);
     worker_arg *args = calloc((size_t)threads, sizeof *args);
-    st = !job.counts || !job.errors || !job.scratch || !tids || !args
+    st = !job.counts || !job.errors || !job.scratch || !job.cache_counts || !tids || !args
              ? icg_error_set(err, ICG_ERR_NOMEM, "out of memory")
              : ICG_OK;
-    for (int t = 0; t < threads && !st; t++)
+    for (int t = 0; t < threads && !st; t++) {
         st = icg_direct_scratch_create(&job.scratch[t], in.light_count, err);
+        /* a cache line of its own for each thread's counters */
+        size_t bytes = ((size_t)(opt->ambient_bounces + 1) * sizeof(icg_level_stats) + 63) / 64 * 64;
+        if (!st && !(job.cache_counts[t] = aligned_alloc(64, bytes)))
+            st = icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
+        if (!st)
+            memset(job.cache_counts[t], 0, bytes);
+    }
     if (st) {
         free_job(&job, threads);
         free(tids);
