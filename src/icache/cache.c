@@ -80,8 +80,14 @@ icg_status icg_cache_create(icg_cache **out, const icg_ambient_options *opt, con
     float cube = size * 1.02f, origin[3]; /* a margin, so no surface lies on the cube's faces */
     for (int k = 0; k < 3; k++)
         origin[k] = centre[k] - 0.5f * cube;
-    for (int l = 0; l < c->level_count; l++)
-        icg_octree_init(&c->levels[l], c, origin, cube);
+    for (int l = 0; l < c->level_count; l++) {
+        icg_status st = icg_octree_init(&c->levels[l], c, origin, cube, err);
+        if (st) {
+            c->level_count = l + 1; /* free what was made, this one too */
+            icg_cache_free(c);
+            return st;
+        }
+    }
     *out = c;
     return ICG_OK;
 }
@@ -152,7 +158,7 @@ size_t icg_cache_memory(const icg_cache *c)
         if (atomic_load_explicit(&((icg_cache *)c)->chunks[i], memory_order_relaxed))
             bytes += ICG_CHUNK_SIZE * sizeof(icg_entry);
     for (int l = 0; l < c->level_count; l++)
-        bytes += atomic_load(&c->levels[l].node_blocks) * 8 * sizeof(icg_node);
+        bytes += icg_octree_memory(&c->levels[l]);
     return bytes;
 }
 

@@ -6,21 +6,31 @@
 
 #include "icache.h"
 
-/* A record as the octree holds it: immutable once published by the CAS that
- * links it, so readers need no lock. Lists link by index (+1; 0 ends), which
- * keeps an entry at 72 bytes. */
+/* A record as the cache holds it: immutable once published by the CAS that
+ * links it into the octree, so readers need no lock. */
 typedef struct icg_entry {
     icg_record rec;
-    _Atomic uint32_t next;               /* next record of the same node */
 } icg_entry;
+
+/* One record in one node's list: a record is linked into every node of its
+ * depth that its influence sphere meets (at most 8), so a lookup reads only
+ * the nodes on its own path, and they hold little besides what is in reach. */
+typedef struct {
+    uint32_t record;                     /* slot index in the cache's chunks */
+    _Atomic uint32_t next;               /* next link of the same node (index + 1; 0 ends) */
+} icg_link;
 
 typedef struct icg_node {
     _Atomic(struct icg_node *) children; /* block of 8, allocated once, or NULL */
-    _Atomic uint32_t records;            /* first record of this node (index + 1), 0: none */
-    _Atomic uint32_t reach;              /* float bits: largest influence radius in the subtree */
+    _Atomic uint32_t links;              /* first link of this node (index + 1), 0: none */
+    _Atomic uint32_t count;              /* links of this node, for the split rule */
 } icg_node;
 
 struct icg_cache;
+
+#define ICG_LINK_CHUNK_BITS 14
+#define ICG_LINK_CHUNK_SIZE (1u << ICG_LINK_CHUNK_BITS)
+#define ICG_MAX_LINK_CHUNKS (1u << 17)   /* 2^31 links: 8 for every record the cache can hold */
 
 /* One octree over the scene's bounding cube, for one bounce level. */
 typedef struct {
@@ -30,22 +40,28 @@ typedef struct {
     const struct icg_cache *cache; /* where the entries live */
     _Atomic uint64_t hits, misses;
     _Atomic size_t node_blocks;
+    _Atomic(icg_link *) *link_chunks;    /* ICG_MAX_LINK_CHUNKS, allocated on first use */
+    _Atomic uint32_t links_reserved;
 } icg_octree;
 
 #define ICG_OCTREE_MAX_DEPTH 24
 #define ICG_OCTREE_SPLIT 8      /* records a leaf holds before it gets children */
 
-void icg_octree_init(icg_octree *t, const struct icg_cache *cache, const float origin[3], float size);
+icg_status icg_octree_init(icg_octree *t, const struct icg_cache *cache, const float origin[3], float size,
+                           icg_error *err);
 void icg_octree_destroy(icg_octree *t);
-/* Links entry `index` into a node that matches its influence radius a*R
- * (lock-free). */
+/* Links entry `index` into the nodes that its influence sphere (accuracy x R
+ * around P) meets, at the depth that matches its size (lock-free). */
 icg_status icg_octree_insert(icg_octree *t, uint32_t index, float accuracy, icg_error *err);
+/* Bytes the octree holds besides the records. */
+size_t icg_octree_memory(const icg_octree *t);
 
-/* Calls visit(ctx, rec) for every record whose influence region (a*R around
- * P_i) may contain pos: all that can be usable, and a few more. */
+/* Calls visit(ctx, rec) once for every record whose influence sphere may
+ * contain pos: all that can be usable, and a few more. */
 typedef void (*icg_octree_visit_fn)(void *ctx, const icg_record *rec);
 void icg_octree_visit(const icg_octree *t, const float pos[3], icg_octree_visit_fn visit, void *ctx);
-/* The same for every record whose influence comes within `margin` of pos. */
+/* Calls visit for every record whose influence comes within `margin` of pos
+ * (some more than once). */
 void icg_octree_visit_within(const icg_octree *t, const float pos[3], float margin, icg_octree_visit_fn visit,
                              void *ctx);
 

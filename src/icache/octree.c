@@ -1,25 +1,28 @@
 /* octree.c: records stored by validity radius, lock-free. A record of
- * influence radius r = a*R_i lives in a node containing P_i whose size is at
- * least 2r: at most as deep as that, and no deeper than it needs, because a
- * leaf is split only once it holds ICG_OCTREE_SPLIT records (sparse regions
- * need no chains of nodes, so memory stays near the records' own size).
- * Every node knows the largest influence radius in its subtree (its reach);
- * a lookup enters a node only when the point lies within that reach of the
- * node's box, which is where Radiance's ambient.c scheme (grow each child by
- * half its size) is refined to the records actually there.
- * Children, lists and reaches are published with atomics: readers never
- * lock and never see a half-built node or record. */
+ * influence radius r = a*R_i belongs at the depth whose nodes are at least
+ * 2r across (at most as deep as that, and no deeper than it needs: a leaf is
+ * split only once it holds ICG_OCTREE_SPLIT links), and it is linked into
+ * every node of that depth its influence sphere meets: at most two a side,
+ * eight in all. A lookup then walks one path from the root to a leaf and
+ * reads each node's list once: every record whose sphere holds the point is
+ * on that path, and little else is (Radiance's ambient.c instead keeps a
+ * record in one node and searches the nodes around the point, which read
+ * 30 records for each one in reach).
+ * Children, links and lists are published with atomics: readers never lock
+ * and never see a half-built node, link or record. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "icache_internal.h"
 
-void icg_octree_init(icg_octree *t, const struct icg_cache *cache, const float origin[3], float size)
+icg_status icg_octree_init(icg_octree *t, const struct icg_cache *cache, const float origin[3], float size,
+                           icg_error *err)
 {
+    memset(t, 0, sizeof *t);
     atomic_init(&t->root.children, NULL);
-    atomic_init(&t->root.records, 0);
-    atomic_init(&t->root.reach, 0);
+    atomic_init(&t->root.links, 0);
+    atomic_init(&t->root.count, 0);
     for (int k = 0; k < 3; k++)
         t->origin[k] = origin[k];
     t->size = size;
@@ -27,6 +30,11 @@ void icg_octree_init(icg_octree *t, const struct icg_cache *cache, const float o
     atomic_init(&t->hits, 0);
     atomic_init(&t->misses, 0);
     atomic_init(&t->node_blocks, 0);
+    atomic_init(&t->links_reserved, 0);
+    t->link_chunks = calloc(ICG_MAX_LINK_CHUNKS, sizeof *t->link_chunks);
+    if (!t->link_chunks)
+        return icg_error_set(err, ICG_ERR_NOMEM, "out of memory for the irradiance cache's octree");
+    return ICG_OK;
 }
 
 static void free_children(icg_node *n)
@@ -42,34 +50,64 @@ static void free_children(icg_node *n)
 void icg_octree_destroy(icg_octree *t)
 {
     free_children(&t->root); /* entries belong to the cache's chunks */
+    if (!t->link_chunks)
+        return;
+    for (size_t i = 0; i < ICG_MAX_LINK_CHUNKS; i++)
+        free(atomic_load_explicit(&t->link_chunks[i], memory_order_relaxed));
+    free(t->link_chunks);
 }
 
-static float bits_to_float(uint32_t b)
+size_t icg_octree_memory(const icg_octree *t)
 {
-    float f;
-    memcpy(&f, &b, sizeof f);
-    return f;
+    size_t chunks = (atomic_load(&((icg_octree *)t)->links_reserved) + ICG_LINK_CHUNK_SIZE - 1) / ICG_LINK_CHUNK_SIZE;
+    return atomic_load(&((icg_octree *)t)->node_blocks) * 8 * sizeof(icg_node) +
+           chunks * ICG_LINK_CHUNK_SIZE * sizeof(icg_link) + ICG_MAX_LINK_CHUNKS * sizeof *t->link_chunks;
 }
 
-static uint32_t float_to_bits(float f)
+static inline icg_link *link_at(const icg_octree *t, uint32_t index)
 {
-    uint32_t b;
-    memcpy(&b, &f, sizeof b);
-    return b;
+    icg_link *chunk = atomic_load_explicit(&t->link_chunks[index >> ICG_LINK_CHUNK_BITS], memory_order_acquire);
+    return &chunk[index & (ICG_LINK_CHUNK_SIZE - 1)];
 }
 
-/* Raises a node's reach to at least r (non-negative floats order like their bits). */
-static void raise_reach(icg_node *n, float r)
+/* A new link cell; its chunk exists before the cell is counted. */
+static icg_link *new_link(icg_octree *t, uint32_t *index, icg_error *err)
 {
-    uint32_t want = float_to_bits(r), have = atomic_load_explicit(&n->reach, memory_order_relaxed);
-    while (have < want &&
-           !atomic_compare_exchange_weak_explicit(&n->reach, &have, want, memory_order_release, memory_order_relaxed))
-        ;
+    uint32_t i = atomic_load(&t->links_reserved);
+    icg_link *block;
+    do {
+        uint32_t chunk = i >> ICG_LINK_CHUNK_BITS;
+        if (chunk >= ICG_MAX_LINK_CHUNKS || i >= UINT32_MAX - 1) {
+            icg_error_set(err, ICG_ERR_NOMEM, "the irradiance cache's octree is full (%u links)", i);
+            return NULL;
+        }
+        block = atomic_load_explicit(&t->link_chunks[chunk], memory_order_acquire);
+        if (!block) {
+            icg_link *fresh = calloc(ICG_LINK_CHUNK_SIZE, sizeof *fresh);
+            if (!fresh) {
+                icg_error_set(err, ICG_ERR_NOMEM, "out of memory growing the irradiance cache's octree");
+                return NULL;
+            }
+            if (atomic_compare_exchange_strong_explicit(&t->link_chunks[chunk], &block, fresh,
+                                                        memory_order_acq_rel, memory_order_acquire))
+                block = fresh;
+            else
+                free(fresh); /* another thread was first; block holds its chunk */
+        }
+    } while (!atomic_compare_exchange_weak(&t->links_reserved, &i, i + 1));
+    *index = i;
+    return &block[i & (ICG_LINK_CHUNK_SIZE - 1)];
 }
 
 static int child_index(const float p[3], const float origin[3], float half)
 {
     return (p[0] >= origin[0] + half) | (p[1] >= origin[1] + half) << 1 | (p[2] >= origin[2] + half) << 2;
+}
+
+static void child_origin(const float origin[3], float half, int c, float out[3])
+{
+    for (int k = 0; k < 3; k++)
+        out[k] = origin[k] + ((c >> k) & 1 ? half : 0.0f);
 }
 
 static icg_node *children_of(icg_octree *t, icg_node *n, icg_error *err)
@@ -91,87 +129,132 @@ static icg_node *children_of(icg_octree *t, icg_node *n, icg_error *err)
     return kids;
 }
 
-/* Whether a leaf holds fewer than the split threshold (racing inserts may
- * push a list a little past it; that only costs a few more visits). */
-static int has_room(const icg_octree *t, const icg_node *n)
+/* Whether the sphere (p, r) meets the box [origin, origin + size]^3. */
+static inline bool sphere_meets_box(const float p[3], float r, const float origin[3], float size)
 {
-    int count = 0;
-    for (uint32_t i = atomic_load_explicit(&n->records, memory_order_acquire); i && count < ICG_OCTREE_SPLIT;
-         i = atomic_load_explicit(&icg_cache_entry(t->cache, i - 1)->next, memory_order_acquire))
-        count++;
-    return count < ICG_OCTREE_SPLIT;
+    float d2 = 0;
+    for (int k = 0; k < 3; k++) {
+        float lo = origin[k] - p[k], hi = p[k] - (origin[k] + size);
+        float d = lo > 0 ? lo : hi > 0 ? hi : 0;
+        d2 += d * d;
+    }
+    return d2 <= r * r;
+}
+
+static icg_status link_into(icg_octree *t, icg_node *n, uint32_t record, icg_error *err)
+{
+    uint32_t index;
+    icg_link *l = new_link(t, &index, err);
+    if (!l)
+        return err ? err->status : ICG_ERR_NOMEM;
+    l->record = record;
+    uint32_t head = atomic_load_explicit(&n->links, memory_order_relaxed);
+    do
+        atomic_store_explicit(&l->next, head, memory_order_relaxed);
+    while (!atomic_compare_exchange_weak_explicit(&n->links, &head, index + 1, memory_order_release,
+                                                  memory_order_relaxed));
+    atomic_fetch_add_explicit(&n->count, 1, memory_order_relaxed);
+    return ICG_OK;
+}
+
+/* Links `record` into every node at `depth` below n (at `level` now) that
+ * the sphere (p, r) meets, creating the nodes on the way. */
+static icg_status link_at_depth(icg_octree *t, icg_node *n, const float origin[3], float size, int level, int depth,
+                                const float p[3], float r, uint32_t record, icg_error *err)
+{
+    if (level == depth)
+        return link_into(t, n, record, err);
+    icg_node *kids = children_of(t, n, err);
+    if (!kids)
+        return err ? err->status : ICG_ERR_NOMEM;
+    float half = 0.5f * size;
+    for (int c = 0; c < 8; c++) {
+        float o[3];
+        child_origin(origin, half, c, o);
+        if (!sphere_meets_box(p, r, o, half))
+            continue;
+        icg_status st = link_at_depth(t, &kids[c], o, half, level + 1, depth, p, r, record, err);
+        if (st)
+            return st;
+    }
+    return ICG_OK;
 }
 
 icg_status icg_octree_insert(icg_octree *t, uint32_t index, float accuracy, icg_error *err)
 {
-    icg_entry *e = icg_cache_entry(t->cache, index);
-    float influence = accuracy * e->rec.radius;
-    icg_node *n = &t->root;
+    const icg_entry *e = icg_cache_entry(t->cache, index);
+    float r = accuracy * e->rec.radius;
+    /* the depth: down the record's own path while nodes stay at least 2r
+     * across, through nodes already split, to a leaf with room (a full
+     * leaf: one deeper, which splits it) */
+    const icg_node *n = &t->root;
     float origin[3] = {t->origin[0], t->origin[1], t->origin[2]}, size = t->size;
-    raise_reach(n, influence);
-    for (int depth = 0; depth < ICG_OCTREE_MAX_DEPTH && size * 0.5f >= 2.0f * influence; depth++) {
-        if (!atomic_load_explicit(&n->children, memory_order_acquire) && has_room(t, n))
+    int depth = 0;
+    while (depth < ICG_OCTREE_MAX_DEPTH && size * 0.5f >= 2.0f * r) {
+        const icg_node *kids = atomic_load_explicit(&n->children, memory_order_acquire);
+        if (!kids) {
+            if (atomic_load_explicit(&n->count, memory_order_relaxed) >= ICG_OCTREE_SPLIT)
+                depth++;
             break;
+        }
         float half = size * 0.5f;
         int c = child_index(e->rec.pos, origin, half);
-        icg_node *kids = children_of(t, n, err);
-        if (!kids)
-            return err ? err->status : ICG_ERR_NOMEM;
         n = &kids[c];
-        raise_reach(n, influence); /* before the record is linked: readers never miss it */
-        for (int k = 0; k < 3; k++)
-            if (c & (1 << k))
-                origin[k] += half;
+        child_origin(origin, half, c, origin);
         size = half;
+        depth++;
     }
-    uint32_t head = atomic_load_explicit(&n->records, memory_order_relaxed);
-    do
-        atomic_store_explicit(&e->next, head, memory_order_relaxed);
-    while (!atomic_compare_exchange_weak_explicit(&n->records, &head, index + 1, memory_order_release,
-                                                  memory_order_relaxed));
-    return ICG_OK;
+    return link_at_depth(t, &t->root, t->origin, t->size, 0, depth, e->rec.pos, r, index, err);
 }
 
-/* Whether p lies within `margin` plus the node's reach of its box. */
-static inline int within_reach(const icg_node *n, const float origin[3], float size, const float p[3], float margin)
+static void visit_list(const icg_octree *t, const icg_node *n, icg_octree_visit_fn visit, void *ctx)
 {
-    float reach = bits_to_float(atomic_load_explicit(&n->reach, memory_order_acquire)) + margin;
-    return p[0] >= origin[0] - reach && p[0] <= origin[0] + size + reach && p[1] >= origin[1] - reach &&
-           p[1] <= origin[1] + size + reach && p[2] >= origin[2] - reach && p[2] <= origin[2] + size + reach;
-}
-
-/* Visits a node already known to be within reach; children are tested
- * before the call (most are not within reach, and calls cost more than the
- * test: measured with callgrind, 8 calls per lookup for 1 useful one). */
-static void visit_node(const icg_octree *t, const icg_node *n, const float origin[3], float size,
-                       const float p[3], float margin, icg_octree_visit_fn visit, void *ctx)
-{
-    for (uint32_t i = atomic_load_explicit(&n->records, memory_order_acquire); i;) {
-        const icg_entry *e = icg_cache_entry(t->cache, i - 1);
-        visit(ctx, &e->rec);
-        i = atomic_load_explicit(&e->next, memory_order_acquire);
-    }
-    const icg_node *kids = atomic_load_explicit(&n->children, memory_order_acquire);
-    if (!kids)
-        return;
-    float half = size * 0.5f;
-    for (int c = 0; c < 8; c++) {
-        float o[3] = {origin[0] + (c & 1 ? half : 0.0f), origin[1] + (c & 2 ? half : 0.0f),
-                      origin[2] + (c & 4 ? half : 0.0f)};
-        if (within_reach(&kids[c], o, half, p, margin))
-            visit_node(t, &kids[c], o, half, p, margin, visit, ctx);
+    for (uint32_t i = atomic_load_explicit(&n->links, memory_order_acquire); i;) {
+        const icg_link *l = link_at(t, i - 1);
+        visit(ctx, &icg_cache_entry(t->cache, l->record)->rec);
+        i = atomic_load_explicit(&l->next, memory_order_acquire);
     }
 }
 
 void icg_octree_visit(const icg_octree *t, const float pos[3], icg_octree_visit_fn visit, void *ctx)
 {
-    if (within_reach(&t->root, t->origin, t->size, pos, 0))
-        visit_node(t, &t->root, t->origin, t->size, pos, 0, visit, ctx);
+    const icg_node *n = &t->root;
+    float origin[3] = {t->origin[0], t->origin[1], t->origin[2]}, size = t->size;
+    for (int k = 0; k < 3; k++)
+        if (!(pos[k] >= origin[k] && pos[k] <= origin[k] + size))
+            return; /* outside the cube: no record's influence reaches it but through its faces */
+    for (int depth = 0; n; depth++) {
+        visit_list(t, n, visit, ctx);
+        const icg_node *kids = atomic_load_explicit(&n->children, memory_order_acquire);
+        if (!kids || depth >= ICG_OCTREE_MAX_DEPTH)
+            break;
+        float half = size * 0.5f;
+        int c = child_index(pos, origin, half);
+        n = &kids[c];
+        child_origin(origin, half, c, origin);
+        size = half;
+    }
+}
+
+static void visit_near(const icg_octree *t, const icg_node *n, const float origin[3], float size, const float p[3],
+                       float margin, icg_octree_visit_fn visit, void *ctx)
+{
+    visit_list(t, n, visit, ctx);
+    const icg_node *kids = atomic_load_explicit(&n->children, memory_order_acquire);
+    if (!kids)
+        return;
+    float half = 0.5f * size;
+    for (int c = 0; c < 8; c++) {
+        float o[3];
+        child_origin(origin, half, c, o);
+        if (sphere_meets_box(p, margin, o, half))
+            visit_near(t, &kids[c], o, half, p, margin, visit, ctx);
+    }
 }
 
 void icg_octree_visit_within(const icg_octree *t, const float pos[3], float margin, icg_octree_visit_fn visit,
                              void *ctx)
 {
-    if (within_reach(&t->root, t->origin, t->size, pos, margin))
-        visit_node(t, &t->root, t->origin, t->size, pos, margin, visit, ctx);
+    if (sphere_meets_box(pos, margin, t->origin, t->size))
+        visit_near(t, &t->root, t->origin, t->size, pos, margin, visit, ctx);
 }
