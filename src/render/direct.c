@@ -306,7 +306,7 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
     for (int i = 0; i < n; i++)
         pcs[i].state = 0;
     int cu = ku < COARSE_SIDE ? ku : COARSE_SIDE, cv = kv < COARSE_SIDE ? kv : COARSE_SIDE;
-    int coarse[COARSE_SIDE * COARSE_SIDE], nc = 0;
+    int coarse[COARSE_SIDE * COARSE_SIDE] = {0}, nc = 0;
     for (int b = 0; b < cv; b++)
         for (int a = 0; a < cu; a++) {
             int iu = coarse_index(a, cu, ku), iv = coarse_index(b, cv, kv), p = iv * ku + iu;
@@ -353,10 +353,37 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
     }
 }
 
-/* Step 1 for one light: its pieces and potential. False when it cannot
- * light the point. */
-static bool source_potential(const icg_integrator *in, const icg_direct_query *q, int light,
-                             const float above[3], const icg_surface *sf, source *src)
+/* The light's share of the projected solid angle from a look at a few
+ * points: its centre, or 2 x 2 piece centres when the centre is below the
+ * horizon. Glossy: also the lobe's. Enough to rank a light. */
+static double probe(const icg_integrator *in, int light, const float above[3], const icg_surface *sf, double *lobe)
+{
+    double share = 0;
+    *lobe = 0;
+    for (int side = 1; side <= 2 && !(share > 0); side++)
+        for (int i = 0; i < side * side; i++) {
+            icg_light_sample ls;
+            if (!icg_light_sample_piece(in->scene, light, above, side, side, i % side, i / side, 0.5f, 0.5f, &ls) ||
+                !(ls.solid_angle > 0))
+                continue;
+            float cos_i = dot3(ls.dir, sf->ns);
+            if (cos_i <= 0)
+                continue;
+            double s = cos_i * ls.solid_angle / (side * side);
+            share += s;
+            if (sf->glossy)
+                *lobe += sf->rspec * icg_ward(sf->wo, ls.dir, sf->ns, sf->alpha2) * s;
+        }
+    return share;
+}
+
+/* Step 1 for one light: its pieces and, when the lights must be ranked
+ * (more of them than are always tested), its potential. The closed form is
+ * used at camera quality only: elsewhere the hundreds of rays of a cache
+ * record average the pieces' own sum as well, for less. False when the
+ * light cannot light the point. */
+static bool source_setup(const icg_integrator *in, const icg_direct_query *q, int light, const float above[3],
+                         const icg_surface *sf, bool ranked, source *src)
 {
     const icg_render_options *opt = in->opt;
     src->light = light;
@@ -369,33 +396,17 @@ static bool source_potential(const icg_integrator *in, const icg_direct_query *q
     src->shuffled = false;
     src->pattern = icg_hash_mix(((uint64_t)q->pattern << 32) ^ ((uint64_t)(uint32_t)light << 8) ^
                                 (uint64_t)(src->ku * 17 + src->kv));
-    src->exact = icg_light_projected_solid_angle(in->scene, light, above, sf->ns, &src->psa);
-    float spec = 0;
-    if (!src->exact || sf->glossy) {
-        /* a 2 x 2 look at the light, piece centres: enough to rank it */
-        double share = 0, lobe = 0;
-        for (int i = 0; i < 4; i++) {
-            icg_light_sample ls;
-            if (!icg_light_sample_piece(in->scene, light, above, 2, 2, i % 2, i / 2, 0.5f, 0.5f, &ls) ||
-                !(ls.solid_angle > 0))
-                continue;
-            float cos_i = dot3(ls.dir, sf->ns);
-            if (cos_i <= 0)
-                continue;
-            double s = cos_i * ls.solid_angle / 4;
-            share += s;
-            if (sf->glossy)
-                lobe += sf->rspec * icg_ward(sf->wo, ls.dir, sf->ns, sf->alpha2) * s;
-        }
-        if (!src->exact)
-            src->psa = share;
-        spec = (float)lobe;
-    }
-    if (!(src->psa > 0) && !(spec > 0))
+    src->exact = q->fine && icg_light_projected_solid_angle(in->scene, light, above, sf->ns, &src->psa);
+    if (!ranked)
+        return !src->exact || src->psa > 0 || sf->glossy;
+    double lobe = 0, share = !src->exact || sf->glossy ? probe(in, light, above, sf, &lobe) : 0;
+    if (!src->exact)
+        src->psa = share;
+    if (!(src->psa > 0) && !(lobe > 0))
         return false;
     const float *radiance = in->materials[in->lights[light].material].color;
     for (int k = 0; k < 3; k++)
-        src->potential[k] = radiance[k] * (float)(sf->diffuse[k] / PI_F * src->psa + sf->spec_color[k] * spec);
+        src->potential[k] = radiance[k] * (float)(sf->diffuse[k] / PI_F * src->psa + sf->spec_color[k] * lobe);
     src->brightness = icg_luminance_f(src->potential);
     return src->brightness > 0;
 }
@@ -413,14 +424,19 @@ void icg_direct_light(const icg_integrator *in, icg_path *path, const float abov
                       const icg_direct_query *q, float out[3])
 {
     source *srcs = path->scratch->sources;
+    bool ranked = in->light_count > MIN_TESTED;
     int count = 0;
     for (int l = 0; l < in->light_count; l++)
-        if (source_potential(in, q, l, above, sf, &srcs[count]))
+        if (source_setup(in, q, l, above, sf, ranked, &srcs[count]))
             count++;
     if (count == 0)
         return;
-    if (count > 1)
-        qsort(srcs, (size_t)count, sizeof *srcs, by_brightness);
+    if (!ranked) { /* every light is tested */
+        for (int i = 0; i < count; i++)
+            light_contribution(in, path, q, &srcs[i], above, sf, out);
+        return;
+    }
+    qsort(srcs, (size_t)count, sizeof *srcs, by_brightness);
     float tail = 0;
     for (int i = count - 1; i >= 0; i--)
         srcs[i].tail = tail += srcs[i].brightness;
