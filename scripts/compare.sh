@@ -4,30 +4,48 @@
 # into DIR/singlepass and DIR/twopass, then plots their BFM together
 # (DIR/bfm.png) and compares time, flicker and cache reuse in DIR/report.md.
 #
-#   scripts/compare.sh [--out DIR] [pipeline options] PATH.vf SCENE...
+#   scripts/compare.sh [--out DIR] [--radiance [RADIANCE OPTIONS]]
+#                      [pipeline options] PATH.vf SCENE...
 #
-# Every other option goes to the pipeline as it is (not --mode).  Both runs
-# are idempotent, so running the comparison again redoes only what is missing.
+# --radiance adds Radiance 6.0's two animation modes (scripts/radiance/walk.sh)
+# as the third and fourth column: DIR/radiance_independent (every frame its
+# own rpict job and ambient cache) and DIR/radiance_shared (the frames in
+# sequence sharing one ambient file, as ranimate does), with the same path,
+# scene, -x -y and the rendering options Radiance shares with icgrid; and
+# compares every column with converged reference frames (DIR/reference/):
+#   --reference-frames "K..."  the frames to compare (default first, middle, last)
+#   --reference-opts "..."     icgrid render options that override the reference's
+#   --no-reference             no reference frames, no RMSE rows
+#   --rpict-opts "..."         more rpict options for both Radiance modes
+#
+# Every other option goes to the pipeline as it is (not --mode).  Every run is
+# idempotent, so running the comparison again redoes only what is missing.
 # The icgrid executable is $ICGRID when set, else bin/icgrid of this checkout.
+# docs/PIPELINE.md, "Comparing with Radiance", explains the report.
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/.." && pwd)
 icgrid=${ICGRID:-$repo/bin/icgrid}
 pipeline=$here/grid/pipeline
+walk=$here/radiance/walk.sh
 
 die() {
     echo "compare.sh: $*" >&2
     exit 2
 }
+is_number() { [[ $1 =~ ^[-+]?([0-9]+([.][0-9]*)?|[.][0-9]+)([eE][-+]?[0-9]+)?$ ]]; }
+now() { printf '%s' "${EPOCHREALTIME/,/.}"; }
 
 out=out/compare
 args=()
 region=()
+radiance=0 no_reference=0 reference_frames="" rpict_opts=""
+reference_opts=() radiance_only=()
 while (($#)); do
     case $1 in
         -h | --help)
-            sed -n '2,12s/^# \{0,1\}//p' "${BASH_SOURCE[0]}"
+            sed -n '2,24s/^# \{0,1\}//p' "${BASH_SOURCE[0]}"
             exit 0
             ;;
         --out)
@@ -44,22 +62,59 @@ while (($#)); do
             args+=("${@:1:5}")
             shift 5
             ;;
+        --radiance)
+            radiance=1
+            shift
+            ;;
+        --no-reference)
+            no_reference=1
+            radiance_only+=("$1")
+            shift
+            ;;
+        --reference-frames | --reference-opts | --rpict-opts)
+            (($# >= 2)) || die "$1 needs a value in quotes, e.g. $1 \"...\""
+            case $1 in
+                --reference-frames) reference_frames=$2 ;;
+                --reference-opts) read -ra reference_opts <<<"$2" ;;
+                --rpict-opts) rpict_opts=$2 ;;
+            esac
+            radiance_only+=("$1")
+            shift 2
+            ;;
         *)
             args+=("$1")
             shift
             ;;
     esac
 done
+if ((!radiance && ${#radiance_only[@]})); then
+    die "${radiance_only[0]} belongs to the comparison with Radiance: give --radiance too"
+fi
+if ((radiance)); then
+    # shellcheck source=scripts/radiance/fourway.sh
+    . "$here/radiance/fourway.sh"
+    # shellcheck source=scripts/radiance/report.sh
+    . "$here/radiance/report.sh"
+    radiance_check_options
+fi
 mkdir -p "$out"
+out=$(cd "$out" && pwd)
 
-t0=${EPOCHREALTIME/,/.}
+t0=$(now)
 for mode in singlepass twopass; do
     echo "== $mode"
     "$pipeline" --mode "$mode" --out "$out/$mode" "${args[@]}"
 done
 
+series=(--series "singlepass=$out/singlepass/frames" --series "twopass=$out/twopass/frames")
+if ((radiance)); then
+    radiance_walks
+    series+=(--series "radiance_independent=$out/radiance_independent/frames"
+        --series "radiance_shared=$out/radiance_shared/frames")
+fi
+
 echo "== comparison"
-if ! "$icgrid" bfm "${region[@]}" --series "singlepass=$out/singlepass/frames" --series "twopass=$out/twopass/frames" \
+if ! "$icgrid" bfm "${region[@]}" "${series[@]}" \
     --csv "$out/bfm.csv" --plot "$out/bfm.png" >"$out/bfm.txt.tmp.$$" 2>"$out/bfm.log"; then
     rm -f "$out/bfm.txt.tmp.$$"
     echo "compare.sh: icgrid bfm failed; its log: $out/bfm.log" >&2
@@ -79,16 +134,28 @@ makespan() {
     [[ -n $m ]] || m=$(get "$1" makespan)
     printf '%s' "$m"
 }
-
-ms_single=$(makespan singlepass)
-ms_two=$(makespan twopass)
-speedup=$(awk -v a="$ms_single" -v b="$ms_two" 'BEGIN { if (b > 0) printf "%.2f", a / b; else print "-" }')
-work_single=$(get singlepass job_seconds)
-work_two=$(get twopass job_seconds)
-work_ratio=$(awk -v a="$work_single" -v b="$work_two" 'BEGIN { if (b > 0) printf "%.2f", a / b; else print "-" }')
 ratio() { # A B: A / B
     awk -v a="$1" -v b="$2" 'BEGIN { if (b + 0 > 0) printf "%.2f", a / b; else print "-" }'
 }
+
+ms_single=$(makespan singlepass)
+ms_two=$(makespan twopass)
+speedup=$(ratio "$ms_single" "$ms_two")
+
+if ((radiance)); then
+    ((no_reference)) || radiance_references
+    radiance_report >"$out/report.md.tmp.$$"
+    mv -f "$out/report.md.tmp.$$" "$out/report.md"
+    t1=$(now)
+    echo "compare.sh: done in $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }') s;" \
+        "makespans $ms_single s single, $ms_two s two-pass, $(makespan radiance_independent) s Radiance independent," \
+        "$(makespan radiance_shared) s Radiance shared; report: $out/report.md"
+    exit 0
+fi
+
+work_single=$(get singlepass job_seconds)
+work_two=$(get twopass job_seconds)
+work_ratio=$(ratio "$work_single" "$work_two")
 
 {
     echo "# Single pass against two passes"
@@ -138,7 +205,7 @@ ratio() { # A B: A / B
 } >"$out/report.md.tmp.$$"
 mv -f "$out/report.md.tmp.$$" "$out/report.md"
 
-t1=${EPOCHREALTIME/,/.}
+t1=$(now)
 echo "compare.sh: done in $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }') s;" \
     "speed-up $speedup (makespan $ms_single s single, $ms_two s two-pass)," \
     "BFM mean $(get singlepass bfm_mean) against $(get twopass bfm_mean); report: $out/report.md"
