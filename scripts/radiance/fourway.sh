@@ -1,7 +1,7 @@
 # scripts/radiance/fourway.sh: sourced by scripts/compare.sh for --radiance.
 # The Radiance columns of the four-way comparison (scripts/radiance/walk.sh in
-# both modes), the converged reference frames and their check against rpict,
-# and the four-column report.  It reads compare.sh's settings ($out, $args,
+# both modes), the converged reference frames and their check against rpict;
+# scripts/radiance/report.sh writes the report from what it leaves.  It reads compare.sh's settings ($out, $args,
 # $icgrid, $walk, $reference_frames, $reference_opts, $rpict_opts) and the
 # pipeline's own record of a run (DIR/singlepass/config), so that Radiance gets
 # exactly the path, scene, size and options icgrid was given.
@@ -103,9 +103,11 @@ radiance_check_options() {
     fi
     ((!no_reference)) || [[ -z $reference_frames ]] || die "--no-reference and --reference-frames: give one of them"
     local k
-    for k in $reference_frames; do
+    read -ra refs <<<"$reference_frames"
+    for k in "${refs[@]}"; do
         [[ $k =~ ^[0-9]+$ ]] || die "--reference-frames \"$reference_frames\": give frame numbers (0 = the first view line)"
     done
+    ((${#refs[@]} == 0)) || read -ra refs <<<"$(for k in "${refs[@]}"; do echo $((10#$k)); done | awk '!seen[$1]++' | xargs)"
     render_help=$("$icgrid" render --help 2>&1) || die "$icgrid render --help failed"
     option() {
         case $1 in
@@ -131,7 +133,7 @@ radiance_check_options() {
 
 check_reference_frames() { # NFRAMES
     local k
-    for k in $reference_frames; do
+    for k in "${refs[@]}"; do
         ((10#$k < $1)) || die "--reference-frames: frame $k is not on the path (frames 0 to $(($1 - 1)))"
     done
 }
@@ -229,9 +231,8 @@ run_cached() {
 
 radiance_references() {
     check_reference_frames "$nframes"
-    [[ -n $reference_frames ]] ||
-        reference_frames=$(printf '%s\n' 0 $(((nframes - 1) / 2)) $((nframes - 1)) | awk '!seen[$1]++' | tr '\n' ' ')
-    read -ra refs <<<"$reference_frames"
+    # by default the first, the middle and the last frame
+    ((${#refs[@]})) || read -ra refs <<<"$(printf '%s\n' 0 $(((nframes - 1) / 2)) $((nframes - 1)) | awk '!seen[$1]++' | xargs)"
     # Much finer than the run's cache, unless --reference-opts says otherwise.
     local aa ad as ar
     aa=${run_amb[-aa]:-$(icgrid_default -aa)} ad=${run_amb[-ad]:-$(icgrid_default -ad)}
@@ -263,7 +264,9 @@ radiance_references() {
     kk=$(printf '%04d' "$((10#${refs[0]}))")
     read -ra view < <(sed -n "$((10#${refs[0]} + 1))p" "$out/radiance_shared/views.txt")
     local -a rad_keep=()
-    option() { [[ $1 == -lr || $1 == -pa || $1 == -v* ]] && rad_keep+=("$@"); }
+    option() {
+        if [[ $1 == -lr || $1 == -pa || $1 == -v* ]]; then rad_keep+=("$@"); fi
+    }
     for_options "${rad_args[@]}"
     merge_options "${view[@]}" -x "$width" -y "$height" "${rpict_fixed[@]}" "${keep_args[@]}" "${ref_ambient[@]}" \
         "${rad_keep[@]}"

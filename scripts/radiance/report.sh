@@ -60,7 +60,8 @@ radiance_report() {
     echo
     echo "Written by scripts/compare.sh on $(date '+%Y-%m-%d %H:%M:%S'): the walk-through"
     echo "\`$view_path\` ($nframes frames, \`-x $width -y $height\`, frames $size) of \`${scenes[*]}\`,"
-    echo "rendered four ways on this machine ($(nproc) cores), one after the other."
+    echo "rendered four ways on this machine ($(nproc) cores), one after the other, by"
+    echo "\`scripts/compare.sh --radiance\` run in \`$PWD\`."
     echo
     row "" "icgrid single pass" "icgrid two passes" "Radiance independent" "Radiance shared"
     echo "|---|---:|---:|---:|---:|"
@@ -148,7 +149,8 @@ radiance_report() {
     echo "Every other rpict option is its default: \`$(rpict -defaults | awk '$1 ~ /^-(ps|pt|pj|ds|dj|dt|dc)$/ { printf "%s%s %g", sep, $1, $2; sep = " " }')\`"
     echo "(one light sample at each light piece's centre, pixels sampled every 4 and filled in"
     echo "where they agree), where icgrid cuts lights the camera sees into up to 16 × 16 pieces"
-    echo "(\`--camera-ds\`, docs/RENDERING.md)."
+    echo "(\`--camera-ds\`, docs/RENDERING.md). In soft shadows that, more than the ambient cache,"
+    echo "can be most of the Radiance columns' RMSE (docs/PIPELINE.md, \"Comparing with Radiance\")."
     ((no_reference)) || reference_section
     echo
     echo "## Flicker"

@@ -33,8 +33,8 @@ now() { printf '%s' "${EPOCHREALTIME/,/.}"; }
 elapsed() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f\n", b - a }'; }
 abs() { if [[ $1 == /* ]]; then printf '%s' "$1"; else printf '%s/%s' "$PWD" "$1"; fi; }
 
-mode="" out=out/radiance jobs=$(nproc 2>/dev/null || echo 1) quiet=0
-size=(-x 512 -y 512) ambient=() extra=() positional=()
+mode="" out=out/radiance jobs=$(nproc 2>/dev/null || echo 1) quiet=0 width=512 height=512
+ambient=() extra=() positional=()
 while (($#)); do
     case $1 in
         -h | --help)
@@ -48,31 +48,29 @@ while (($#)); do
                 --out) out=$2 ;;
                 --jobs) jobs=$2 ;;
                 --rpict-opts) read -ra more <<<"$2" && extra+=("${more[@]}") ;;
-                -x | -y)
-                    is_count "$2" || die "$1 must be a positive whole number, not '$2'"
-                    size[$([[ $1 == -x ]] && echo 1 || echo 3)]=$2
-                    ;;
-                *)
-                    is_number "$2" || die "$1 must be a number, not '$2'"
-                    ambient+=("$1" "$2")
-                    ;;
+                -x) width=$2 ;;
+                -y) height=$2 ;;
+                *) is_number "$2" || die "$1 must be a number, not '$2'" && ambient+=("$1" "$2") ;;
             esac
-            shift 2
+            shift
             ;;
         -av)
             if (($# < 4)) || ! is_number "$2" || ! is_number "$3" || ! is_number "$4"; then
                 die "-av needs three numbers: R G B"
             fi
             ambient+=("${@:1:4}")
-            shift 4
+            shift 3
             ;;
-        -q | --quiet) quiet=1 && shift ;;
+        -q | --quiet) quiet=1 ;;
         -*) die "unknown option $1 (rpict options go in --rpict-opts \"...\"; see --help)" ;;
-        *) positional+=("$1") && shift ;;
+        *) positional+=("$1") ;;
     esac
+    shift
 done
 [[ $mode == shared || $mode == independent ]] || die "--mode must be shared or independent, not '$mode'"
-is_count "$jobs" || die "--jobs must be a positive whole number, not '$jobs'"
+for v in "--jobs $jobs" "-x $width" "-y $height"; do
+    is_count "${v#* }" || die "${v% *} must be a positive whole number, not '${v#* }'"
+done
 ((${#positional[@]} >= 2)) || die "give the camera path PATH.vf and at least one SCENE file (see --help)"
 view_path=$(abs "${positional[0]}")
 scenes=("${positional[@]:1}")
@@ -96,19 +94,19 @@ fi
 
 # The frames: the view lines of PATH.vf, as icgrid counts them; a leading
 # program name (rpict, rvu, ...) or VIEW= is dropped, the rest goes to rpict.
+views=$(awk '$1 ~ /^-v/ || $1 == "rpict" || $1 == "rvu" || $1 == "rview" || $1 == "rtrace" || $1 == "VIEW=" {
+                if ($1 !~ /^-/) $1 = ""
+                sub(/^[ \t]+/, ""); print }' "$view_path")
+nframes=$(grep -c . <<<"$views" || true)
+((nframes > 0)) || die "$view_path: no view lines"
 mkdir -p "$out/frames" "$out/logs" "$out/times"
 out=$(cd "$out" && pwd)
 exec 9>"$out/.lock"
 flock -n 9 || die "another walk.sh is running in $out"
-awk '$1 ~ /^-v/ || $1 == "rpict" || $1 == "rvu" || $1 == "rview" || $1 == "rtrace" || $1 == "VIEW=" {
-         if ($1 !~ /^-/) $1 = ""
-         sub(/^[ \t]+/, ""); print }' "$view_path" >"$out/views.txt"
-nframes=$(wc -l <"$out/views.txt")
-((nframes > 0)) || die "$view_path: no view lines"
 
 # A folder keeps the settings its frames were made with; other settings would
 # mix two animations, so they are refused.
-opts=("${size[@]}" "${ambient[@]}" -lw 0 "${extra[@]}")
+opts=(-x "$width" -y "$height" "${ambient[@]}" -lw 0 "${extra[@]}")
 RPICT_OPTS=${opts[*]}
 settings=$(printf 'MODE=%s\nVIEW_PATH=%s\nSCENES=%s\nOPTIONS=%s\n' "$mode" "$view_path" "${scenes[*]}" "$RPICT_OPTS")
 if [[ -f $out/config && $(<"$out/config") != "$settings" ]]; then
@@ -120,10 +118,10 @@ if [[ -f $out/config && $(<"$out/config") != "$settings" ]]; then
     exit 2
 fi
 printf '%s\n' "$settings" >"$out/config"
+printf '%s\n' "$views" >"$out/views.txt"
 find "$out" -maxdepth 2 -name '*.tmp.*' -type f -delete
 
 t_start=$(now)
-say() { ((quiet)) || echo "$@"; }
 
 # The octree, once (oconv -f: the scene's data in the octree, no file references).
 if [[ ! -s $out/scene.oct ]]; then
@@ -143,7 +141,8 @@ if [[ ! -s $out/scene.oct ]]; then
         exit 1
     fi
     mv -f "$out/scene.oct.tmp.$$" "$out/scene.oct"
-    echo "(cd $first_dir && oconv -f$(printf ' %q' "${oconv_args[@]}")) > scene.oct" >"$out/oconv.txt"
+    echo "(cd $first_dir && oconv -f$(printf " '%s'" "${oconv_args[@]}" | sed "s/'\([[:alnum:]_.\/-]*\)'/\1/g")) > scene.oct" \
+        >"$out/oconv.txt"
 fi
 
 # render_frame K: frame K into frames/frame_KKKK.hdr through a temporary
@@ -177,7 +176,7 @@ AMB_OPT=""
 [[ $mode == independent ]] || AMB_OPT="-af $out/ambient.amb"
 QUIET=$quiet NFRAMES=$nframes
 export out RPICT_OPTS AMB_OPT QUIET NFRAMES
-say "walk.sh: $mode, ${#todo[@]} of $nframes frames to render ($((nframes - ${#todo[@]})) already done)," \
+((quiet)) || echo "walk.sh: $mode, ${#todo[@]} of $nframes frames to render ($((nframes - ${#todo[@]})) already done)," \
     "rpict (view of ${view_path##*/}) $RPICT_OPTS${AMB_OPT:+ $AMB_OPT}"
 if ((${#todo[@]})); then
     if [[ $mode == shared ]]; then
@@ -211,4 +210,4 @@ job_seconds=$(find "$out/times" -name 'frame_*.txt' -exec cat {} + | awk '{ s +=
     echo "rpict=rpict VIEW $RPICT_OPTS${AMB_OPT:+ $AMB_OPT} scene.oct"
 } >"$out/summary.txt.tmp.$$"
 mv -f "$out/summary.txt.tmp.$$" "$out/summary.txt"
-say "walk.sh: done in $makespan s (${#todo[@]} of $nframes frames rendered; frames: $out/frames/)"
+((quiet)) || echo "walk.sh: done in $makespan s (${#todo[@]} of $nframes frames rendered; frames: $out/frames/)"

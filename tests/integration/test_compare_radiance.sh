@@ -81,7 +81,9 @@ check "walk.sh on a folder of other settings" 2 "holds frames of other settings"
 
 # ---- 2. the four-way comparison -----------------------------------------------
 out=$tmp/cmp
-args=(--radiance --out "$out" --keyframes 2 --jobs 2 -x 32 -y 24 "${ambient[@]}"
+# -lr means the same to rpict (it goes to Radiance and the references),
+# --seed is icgrid's own (it does not)
+args=(--radiance --out "$out" --keyframes 2 --jobs 2 -x 32 -y 24 "${ambient[@]}" -lr 6 --seed 1
     --reference-opts "-aa 0.2 -ad 128 -as 32 --spp 4" "$tmp/walk.vf" "$scene")
 check "compare.sh --radiance" 0 "report: $out/report.md" scripts/compare.sh "${args[@]}"
 cp "$tmp/out" "$tmp/first.log"
@@ -109,6 +111,10 @@ for col in "icgrid single pass" "icgrid two passes" "Radiance independent" "Radi
     grep -q "^\*\*$col\*\*" "$report" || bad "report.md: no paragraph on the column '$col'"
 done
 grep -q -- '-af .*ambient.amb' "$report" || bad "report.md: the shared mode's rpict command lacks -af"
+grep -qE -- '^    rpict VIEW_LINE_K .*-lr 6 .*-af ' "$report" || bad "report.md: -lr 6 did not reach rpict"
+grep -qE -- '^    rpict -vtv .*-lr 6 .*scene.oct' "$report" || bad "report.md: -lr 6 did not reach rpict's reference"
+grep -qE -- "^    [^ ]*icgrid render .*-lr 6 .*frame_0000.exr" "$report" || bad "report.md: -lr 6 did not reach the reference"
+! grep -qE -- '^    rpict .*--seed' "$report" || bad "report.md: icgrid's --seed reached rpict"
 
 # ---- 3. again: nothing is rendered ----------------------------------------------
 before=$(snapshot "$out")
