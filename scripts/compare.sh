@@ -16,6 +16,9 @@
 #   --reference-frames "K..."  the frames to compare (default first, middle, last)
 #   --reference-opts "..."     icgrid render options that override the reference's
 #   --no-reference             no reference frames, no RMSE rows
+#   --no-rpict-check           no rpict rendering of the first reference frame
+#                              (the check that both converge alike; slow: it
+#                              cuts every light at every ambient ray)
 #   --rpict-opts "..."         more rpict options for both Radiance modes
 #
 # Every other option goes to the pipeline as it is (not --mode).  Every run is
@@ -40,7 +43,7 @@ now() { printf '%s' "${EPOCHREALTIME/,/.}"; }
 out=out/compare
 args=()
 region=()
-radiance=0 no_reference=0 reference_frames="" rpict_opts=""
+radiance=0 no_reference=0 rpict_check=1 reference_frames="" rpict_opts=""
 reference_opts=() radiance_only=()
 while (($#)); do
     case $1 in
@@ -68,6 +71,11 @@ while (($#)); do
             ;;
         --no-reference)
             no_reference=1
+            radiance_only+=("$1")
+            shift
+            ;;
+        --no-rpict-check)
+            rpict_check=0
             radiance_only+=("$1")
             shift
             ;;

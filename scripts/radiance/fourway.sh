@@ -259,6 +259,11 @@ radiance_references() {
         run_cached "icgrid frame $k" "$out/reference/frame_$kk.exr" "$icgrid" render -vf "$view_path" --frame "$((10#$k))" \
             -x "$width" -y "$height" "${ref_cmd_opts[@]}" -q -o "$out/reference/frame_$kk.exr" "${scenes[@]}"
     done
+    echo "reference: icgrid frames ${refs[*]} ready"
+    if ((!rpict_check)); then
+        diff_references
+        return 0
+    fi
     # rpict's converged answer of the first reference frame, the check.
     local -a view
     kk=$(printf '%04d' "$((10#${refs[0]}))")
@@ -273,8 +278,17 @@ radiance_references() {
     rpict_ref_cmd=(rpict "${merged[@]}" "$out/radiance_shared/scene.oct")
     run_cached "rpict frame ${refs[0]}" "$out/reference/radiance_frame_$kk.hdr" "${rpict_ref_cmd[@]}"
     echo "reference: $((${#refs[@]} + 1 - ref_done)) rendered, $ref_done already done"
+    diff_references
+    kk=$(printf '%04d' "$((10#${refs[0]}))")
+    check_rmse=$(diff_figure "$out/reference/radiance_frame_$kk.hdr" "$out/reference/frame_$kk.exr" relative_rmse)
+    read -r check_mean_rpict check_mean_icgrid <<<"$(diff_figure "$out/reference/radiance_frame_$kk.hdr" \
+        "$out/reference/frame_$kk.exr" mean)"
+}
 
+# Every series' reference frames against the references.
+diff_references() {
     declare -gA rmse=()
+    local k kk s f
     for k in "${refs[@]}"; do
         kk=$(printf '%04d' "$((10#$k))")
         for s in singlepass twopass radiance_independent radiance_shared; do
@@ -283,8 +297,4 @@ radiance_references() {
             rmse[$s,$k]=$(diff_figure "$f" "$out/reference/frame_$kk.exr" relative_rmse)
         done
     done
-    kk=$(printf '%04d' "$((10#${refs[0]}))")
-    check_rmse=$(diff_figure "$out/reference/radiance_frame_$kk.hdr" "$out/reference/frame_$kk.exr" relative_rmse)
-    read -r check_mean_rpict check_mean_icgrid <<<"$(diff_figure "$out/reference/radiance_frame_$kk.hdr" \
-        "$out/reference/frame_$kk.exr" mean)"
 }

@@ -184,6 +184,10 @@ reference_section() {
     echo "2 × its \`-ar\`; \`--reference-opts\` overrides), so the indirect light converges too."
     echo "A reference is rendered again only when its command changes (\`reference/*.cmd\`)."
     echo
+    if ((!rpict_check)); then
+        echo "No check against rpict's converged answer was run (\`--no-rpict-check\`)."
+        return 0
+    fi
     echo "**Check against Radiance**: rpict's converged answer of frame $k0 (\`reference/radiance_frame_$kk.hdr\`,"
     echo "$(cat "$out/reference/radiance_frame_$kk.hdr.seconds") s), with the same fine ambient settings:"
     echo

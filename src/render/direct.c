@@ -305,7 +305,10 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
     int ku = src->ku, kv = src->kv, n = ku * kv;
     for (int i = 0; i < n; i++)
         pcs[i].state = 0;
-    int cu = ku < COARSE_SIDE ? ku : COARSE_SIDE, cv = kv < COARSE_SIDE ? kv : COARSE_SIDE;
+    /* away from the camera a 2 x 2 first test: a cache record averages
+     * hundreds of rays, so a sliver missed costs it little */
+    int side = q->fine ? COARSE_SIDE : 2;
+    int cu = ku < side ? ku : side, cv = kv < side ? kv : side;
     int coarse[COARSE_SIDE * COARSE_SIDE] = {0}, nc = 0;
     for (int b = 0; b < cv; b++)
         for (int a = 0; a < cu; a++) {
