@@ -4,7 +4,7 @@
  * written under a temporary name and renamed into place.
  * Reading: R, G and B of the first part, half or float, scanline or tiled
  * (full-resolution level), any compression the library decodes. */
-#include "image.h"
+#include "image_internal.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -284,20 +284,14 @@ icg_status icg_image_write_exr(const icg_image *img, const char *path, icg_error
  * or unreadable file (the OS) from an empty or foreign one (the user). */
 static icg_status check_magic(const char *path, icg_error *err)
 {
-    static const unsigned char magic[4] = {0x76, 0x2f, 0x31, 0x01};
     unsigned char head[4];
-    FILE *fp = fopen(path, "rb");
-    if (!fp) /* a missing or forbidden file is the caller's input; anything else the system's */
-        return icg_error_set(err, errno == ENOENT || errno == ENOTDIR || errno == EACCES ? ICG_ERR_INPUT : ICG_ERR_IO,
-                             "%s: cannot open: %s", path, strerror(errno));
-    size_t n = fread(head, 1, sizeof head, fp);
-    int e = errno, failed = ferror(fp);
-    fclose(fp);
-    if (failed)
-        return icg_error_set(err, ICG_ERR_IO, "%s: cannot read: %s", path, strerror(e));
+    size_t n;
+    icg_status st = icg_image_read_head(path, head, sizeof head, &n, err);
+    if (st)
+        return st;
     if (n == 0)
         return icg_error_set(err, ICG_ERR_INPUT, "%s: empty file, not an OpenEXR image", path);
-    if (n < sizeof head || memcmp(head, magic, sizeof magic) != 0)
+    if (n < sizeof head || memcmp(head, icg_exr_magic, sizeof icg_exr_magic) != 0)
         return icg_error_set(err, ICG_ERR_INPUT, "%s: not an OpenEXR file (bad magic number)", path);
     return ICG_OK;
 }

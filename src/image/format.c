@@ -1,28 +1,36 @@
 /* format: which file format a frame is in. Reading goes by the first bytes,
  * since names say little (Radiance pictures are .hdr, .pic or anything);
  * writing goes by the extension, which is how the user chooses. */
-#include "image.h"
+#include "image_internal.h"
 
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
 #include <strings.h>
 
-icg_status icg_image_read(icg_image *img, const char *path, icg_error *err)
+icg_status icg_image_read_head(const char *path, unsigned char *head, size_t size, size_t *got, icg_error *err)
 {
-    memset(img, 0, sizeof *img);
-    static const unsigned char exr_magic[4] = {0x76, 0x2f, 0x31, 0x01};
-    unsigned char head[16];
     FILE *fp = fopen(path, "rb");
     if (!fp) /* a missing or forbidden file is the caller's input; anything else the system's */
         return icg_error_set(err, errno == ENOENT || errno == ENOTDIR || errno == EACCES ? ICG_ERR_INPUT : ICG_ERR_IO,
                              "%s: cannot open: %s", path, strerror(errno));
-    size_t n = fread(head, 1, sizeof head, fp);
+    *got = fread(head, 1, size, fp);
     int e = errno, failed = ferror(fp);
     fclose(fp);
     if (failed)
         return icg_error_set(err, ICG_ERR_IO, "%s: cannot read: %s", path, strerror(e));
-    if (n >= sizeof exr_magic && !memcmp(head, exr_magic, sizeof exr_magic))
+    return ICG_OK;
+}
+
+icg_status icg_image_read(icg_image *img, const char *path, icg_error *err)
+{
+    memset(img, 0, sizeof *img);
+    unsigned char head[16];
+    size_t n;
+    icg_status st = icg_image_read_head(path, head, sizeof head, &n, err);
+    if (st)
+        return st;
+    if (n >= sizeof icg_exr_magic && !memcmp(head, icg_exr_magic, sizeof icg_exr_magic))
         return icg_image_read_exr(img, path, err);
     if ((n >= 11 && !memcmp(head, "#?RADIANCE\n", 11)) || (n >= 7 && !memcmp(head, "#?RGBE\n", 7)))
         return icg_image_read_rgbe(img, path, err);

@@ -1,6 +1,8 @@
-# flicker.sh: sourced by the flicker regression tests
-# (tests/integration/test_flicker_*.sh). flicker_walk renders one tiny walk
-# four ways and checks its flicker:
+#!/usr/bin/env bash
+# flicker.sh WALK: a flicker regression test, run by
+# tests/integration/test_flicker_WALK.sh (one script a walk, so each has the
+# runner's time limit to itself). It renders one tiny walk (the table at the
+# end) three ways and checks its flicker:
 #
 #   icgrid single pass     scripts/grid/pipeline --mode singlepass
 #   icgrid two passes      scripts/grid/pipeline --mode twopass
@@ -17,8 +19,13 @@
 #     tests/flicker/expected.txt (noise has come back).
 #
 # FLICKER_UPDATE=1 prints the lines to put in expected.txt instead of
-# checking them. Needs ICGRID, $tmp (a scratch folder) and Radiance 6.0
-# (pyradiance: tests/radiance/env.sh).
+# checking them. Needs ICGRID and Radiance 6.0 (pyradiance:
+# tests/radiance/env.sh).
+set -euo pipefail
+: "${ICGRID:?set ICGRID to the icgrid executable}"
+cd "$(dirname "${BASH_SOURCE[0]}")/../.."
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/icgrid-flicker.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
 
 flicker_expected=tests/flicker/expected.txt
 
@@ -102,3 +109,21 @@ flicker_walk() {
     done
     return "$problems"
 }
+
+# The walks: 12 frames at 64x48, -ab 2, 3 keyframes.
+ambient=(-ab 2 -aa 0.15 -ad 256 -as 64 -ar 64)
+case ${1:-} in
+    doorway) # past the doorway's penumbrae (scenes/doorway: a room lit only
+        # through a doorway by a lamp in the next room)
+        flicker_walk doorway scenes/doorway/doorway.rad scenes/doorway/walk.keys.vf 12 3 "${ambient[@]}" ;;
+    glass) # the same through a glass screen (scenes/doorway/glass.rad: the back
+        # wall's penumbrae seen through the pane, room A reflected in it)
+        flicker_walk glass scenes/doorway/glass.rad scenes/doorway/walk.keys.vf 12 3 "${ambient[@]}" ;;
+    indirect) # through a room lit only indirectly (scenes/checks/indirect.rad: a
+        # panel shining at the ceiling, a baffle hiding it)
+        flicker_walk indirect scenes/checks/indirect.rad tests/flicker/indirect.keys.vf 12 3 "${ambient[@]}" ;;
+    *)
+        echo "usage: tests/flicker/flicker.sh doorway|glass|indirect" >&2
+        exit 2
+        ;;
+esac
