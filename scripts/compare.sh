@@ -123,7 +123,7 @@ fi
 
 echo "== comparison"
 if ! "$icgrid" bfm "${region[@]}" "${series[@]}" \
-    --csv "$out/bfm.csv" --plot "$out/bfm.png" >"$out/bfm.txt.tmp.$$" 2>"$out/bfm.log"; then
+    --csv "$out/bfm.csv" --plot "$out/bfm.png" --index-plot "$out/flicker.png" >"$out/bfm.txt.tmp.$$" 2>"$out/bfm.log"; then
     rm -f "$out/bfm.txt.tmp.$$"
     echo "compare.sh: icgrid bfm failed; its log: $out/bfm.log" >&2
     tail -n 5 "$out/bfm.log" | sed 's/^/    | /' >&2
@@ -206,6 +206,10 @@ work_ratio=$(ratio "$work_single" "$work_two")
     echo "BFM against frame, both series (\`bfm.png\`, per frame \`bfm.csv\`):"
     echo
     echo '![BFM of both approaches](bfm.png)'
+    echo
+    echo "The flicker index against frame (\`flicker.png\`: each frame's mean over its tiles):"
+    echo
+    echo '![Flicker index of both approaches](flicker.png)'
     echo
     echo '```'
     cat "$out/bfm.txt"

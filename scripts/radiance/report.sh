@@ -159,6 +159,10 @@ radiance_report() {
     echo
     echo '![BFM of the four series](bfm.png)'
     echo
+    echo "The flicker index against frame (\`flicker.png\`: each frame's mean over its tiles):"
+    echo
+    echo '![Flicker index of the four series](flicker.png)'
+    echo
     echo '```'
     cat "$out/bfm.txt"
     echo '```'

@@ -30,6 +30,7 @@ static void usage(FILE *fp)
             "  --index                also print the flicker index of every frame\n"
             "  --csv F.csv            per frame: series, frame, file, B_t, BFM_t, tile BFM, flicker index\n"
             "  --plot F.png           BFM against frame, one line a series (gnuplot)\n"
+            "  --index-plot F.png     the flicker index against frame (each frame's mean over its tiles)\n"
             "  --series NAME=WHERE    a series of frames: a folder (its .exr, .hdr and .pic files) or a glob\n"
             "  -h, --help             this help\n");
 }
@@ -47,7 +48,7 @@ typedef struct {
 
 typedef struct {
     icg_flicker_options opt;
-    const char *heatmap, *csv, *plot;
+    const char *heatmap, *csv, *plot, *index_plot;
     bool index;
     series list[MAX_SERIES];
     int count;
@@ -75,7 +76,8 @@ static icg_status parse_args(bfm_args *a, int argc, char **argv, bool *help, icg
         } else if (!strcmp(o, "--index")) {
             a->index = true;
         } else if (left < 1 && (!strcmp(o, "--mask") || !strcmp(o, "--tiles") || !strcmp(o, "--heatmap") ||
-                                !strcmp(o, "--csv") || !strcmp(o, "--plot") || !strcmp(o, "--series"))) {
+                                !strcmp(o, "--csv") || !strcmp(o, "--plot") || !strcmp(o, "--index-plot") ||
+                                !strcmp(o, "--series"))) {
             st = icg_error_set(err, ICG_ERR_INPUT, "%s needs a value", o);
         } else if (!strcmp(o, "--mask")) {
             a->opt.mask = argv[++i];
@@ -90,6 +92,8 @@ static icg_status parse_args(bfm_args *a, int argc, char **argv, bool *help, icg
             a->csv = argv[++i];
         } else if (!strcmp(o, "--plot")) {
             a->plot = argv[++i];
+        } else if (!strcmp(o, "--index-plot")) {
+            a->index_plot = argv[++i];
         } else if (!strcmp(o, "--series")) {
             char *spec = argv[++i], *eq = strchr(spec, '=');
             if (!eq || eq == spec || !eq[1])
@@ -219,6 +223,34 @@ static icg_status write_csv(const bfm_args *a, icg_error *err)
     return icg_atomic_commit(&af, err);
 }
 
+/* Each frame's flicker index (the mean over its tiles) against frame. */
+static icg_status plot_index(const bfm_args *a, icg_error *err)
+{
+    icg_plot_series ps[MAX_SERIES];
+    double *values[MAX_SERIES] = {0};
+    icg_status st = ICG_OK;
+    for (int i = 0; i < a->count && !st; i++) {
+        const series *s = &a->list[i];
+        int n = s->count > 2 ? s->count - 2 : 0;
+        values[i] = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+        if (!values[i]) {
+            st = icg_error_set(err, ICG_ERR_NOMEM, "out of memory for the index plot");
+            break;
+        }
+        for (int t = 1; t <= n; t++) {
+            double first;
+            tile_means_at(&s->s, t, &first, &values[i][t - 1]);
+        }
+        ps[i] = (icg_plot_series){s->name, s->numbers, values[i], n}; /* numbers[t - 1]: frame t */
+    }
+    if (!st)
+        st = icg_plot_lines(ps, a->count, "Flicker index", "|B_j(t+1) - 2 B_jt + B_j(t-1)|, mean over tiles j",
+                            a->index_plot, err);
+    for (int i = 0; i < a->count; i++)
+        free(values[i]);
+    return st;
+}
+
 static icg_status write_heatmaps(const bfm_args *a, icg_error *err)
 {
     icg_status st = ICG_OK;
@@ -267,6 +299,8 @@ int icg_bfm_command(int argc, char **argv)
         st = icg_path_check_writable(a.csv, "--csv", &err);
     if (!st)
         st = icg_path_check_writable(a.plot, "--plot", &err);
+    if (!st && a.index_plot)
+        st = icg_path_check_writable(a.index_plot, "--index-plot", &err);
     if (!st)
         st = icg_path_check_writable(a.heatmap, "--heatmap", &err);
     for (int i = 0; i < a.count && !st; i++) {
@@ -299,8 +333,10 @@ int icg_bfm_command(int argc, char **argv)
         icg_plot_series ps[MAX_SERIES];
         for (int i = 0; i < a.count; i++)
             ps[i] = (icg_plot_series){a.list[i].name, a.list[i].numbers, a.list[i].bfm, a.list[i].count - 1};
-        st = icg_plot_bfm(ps, a.count, "Brightness Flickering Metric", a.plot, &err);
+        st = icg_plot_lines(ps, a.count, "Brightness Flickering Metric", "BFM_t = |B_t - B_{t-1}|", a.plot, &err);
     }
+    if (!st && a.index_plot)
+        st = plot_index(&a, &err);
     free_args(&a);
     if (st) {
         fprintf(stderr, "icgrid bfm: %s\n", err.message);

@@ -116,13 +116,14 @@ icg_status icg_heatmap_write(const double *values, int columns, int rows, int ce
 typedef struct {
     const char *name;
     const double *frames;  /* x: the frame number of each value */
-    const double *values;  /* BFM_t, t = 1..count */
+    const double *values;  /* y: BFM_t, the flicker index of frame t, ... */
     int count;
 } icg_plot_series;
 
-/* BFM against frame, one line a series, as a PNG through gnuplot. */
-icg_status icg_plot_bfm(const icg_plot_series *series, int count, const char *title, const char *path,
-                        icg_error *err);
+/* A value against frame, one line a series, as a PNG through gnuplot (the
+ * y axis labelled ylabel). */
+icg_status icg_plot_lines(const icg_plot_series *series, int count, const char *title, const char *ylabel,
+                          const char *path, icg_error *err);
 
 /* `icgrid bfm` and `icgrid diff`. */
 int icg_bfm_command(int argc, char **argv);

@@ -1,5 +1,5 @@
-/* plot.c: BFM against frame as a PNG, drawn by gnuplot (like thesis Figure
- * 5.3): the data go to a temporary file, the script down a pipe, the picture
+/* plot.c: BFM (or the flicker index) against frame as a PNG, drawn by
+ * gnuplot (like thesis Figure 5.3): the data go to a temporary file, the script down a pipe, the picture
  * to a temporary name that is renamed into place once gnuplot succeeded. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -43,8 +43,8 @@ static icg_status write_data(const icg_plot_series *series, int count, char *pat
     return ICG_OK;
 }
 
-icg_status icg_plot_bfm(const icg_plot_series *series, int count, const char *title, const char *path,
-                        icg_error *err)
+icg_status icg_plot_lines(const icg_plot_series *series, int count, const char *title, const char *ylabel,
+                          const char *path, icg_error *err)
 {
     char data[4096], temp[ICG_PATH_MAX];
     icg_status st = icg_atomic_temp_name(path, temp, sizeof temp, err);
@@ -61,8 +61,9 @@ icg_status icg_plot_bfm(const icg_plot_series *series, int count, const char *ti
     put_quoted(gp, temp);
     fprintf(gp, "\nset title ");
     put_quoted(gp, title);
-    fprintf(gp, "\nset xlabel 'frame'\nset ylabel 'BFM_t = |B_t - B_{t-1}|'\nset grid\nset key top right\n"
-                "set format y '%%.1e'\nplot ");
+    fprintf(gp, "\nset xlabel 'frame'\nset ylabel ");
+    put_quoted(gp, ylabel);
+    fprintf(gp, "\nset grid\nset key top right\nset format y '%%.1e'\nplot ");
     for (int s = 0; s < count; s++) {
         fprintf(gp, "%s", s ? ", " : "");
         put_quoted(gp, data);
