@@ -14,6 +14,11 @@ ref_fixed=(-pj 0 --spp 16 --coarse-shadows 0 --camera-ds 0.001)
 # rpict's converged answer of a frame: one sample a pixel at its centre, every
 # light cut into pieces of 1/100 of their distance, jittered, none skipped.
 rpict_fixed=(-ps 1 -pj 0 -dj 1 -ds 0.01 -dt 0 -dc 1 -lw 0)
+# Errors are of luminance clamped at 1, what a display shows at exposure 0:
+# otherwise a small overexposed window or lamp, whose aliased edge differs
+# with every pixel jitter, is the whole error (on the corridor's first frame
+# three window pixels made rpict's relative RMSE 1.02; clamped, 0.31).
+diff_clamp=1
 
 # The frames of a camera path, counted as icgrid and the pipeline count them.
 count_views() {
@@ -193,7 +198,7 @@ radiance_walks() {
 # One figure of `icgrid diff A B`: relative_rmse, or "mean" (prints A's and B's).
 diff_figure() {
     local text
-    text=$("$icgrid" diff "$1" "$2" 2>&1) || {
+    text=$("$icgrid" diff --clamp "$diff_clamp" "$1" "$2" 2>&1) || {
         echo "compare.sh: icgrid diff $1 $2 failed:" >&2
         printf '%s\n' "$text" | sed 's/^/    | /' >&2
         exit 1

@@ -94,7 +94,7 @@ radiance_report() {
     echo "for Radiance oconv and every frame), from the last run of each that did every job."
     echo "Job times: the sum of every job's own time. BFM and the flicker index:"
     echo "\`icgrid bfm\` over the frames${region[*]:+ (\`${region[*]}\`)}, the same tiles for all (docs/METRICS.md)."
-    ((no_reference)) || echo "Relative RMSE: \`icgrid diff FRAME REFERENCE\`, the RMSE of luminance over the reference's mean."
+    ((no_reference)) || echo "Relative RMSE: \`icgrid diff --clamp $diff_clamp FRAME REFERENCE\`, the RMSE of luminance over the reference's mean, luminance clamped at $diff_clamp (what a display shows; a small overexposed window's aliased edge would otherwise be all of the error)."
     echo
     echo "## The columns"
     echo
@@ -171,7 +171,6 @@ radiance_report() {
 reference_section() {
     local k0=${refs[0]} kk ratio
     kk=$(printf '%04d' "$((10#$k0))")
-    ratio=$(awk -v a="$check_mean_rpict" -v b="$check_mean_icgrid" 'BEGIN { if (b > 0) printf "%.3f", a / b; else print "–" }')
     echo
     echo "## The reference"
     echo
@@ -192,6 +191,7 @@ reference_section() {
         echo "No check against rpict's converged answer was run (\`--no-rpict-check\`)."
         return 0
     fi
+    ratio=$(awk -v a="$check_mean_rpict" -v b="$check_mean_icgrid" 'BEGIN { if (b > 0) printf "%.3f", a / b; else print "–" }')
     echo "**Check against Radiance**: rpict's converged answer of frame $k0 (\`reference/radiance_frame_$kk.hdr\`,"
     echo "$(cat "$out/reference/radiance_frame_$kk.hdr.seconds") s), with the same fine ambient settings:"
     echo

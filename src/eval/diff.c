@@ -4,8 +4,8 @@
 
 #include "eval.h"
 
-icg_status icg_image_diff(const icg_image *a, const icg_image *b, const icg_region *region, icg_diff_result *r,
-                          float *abs_map, icg_error *err)
+icg_status icg_image_diff(const icg_image *a, const icg_image *b, const icg_region *region, double clamp,
+                          icg_diff_result *r, float *abs_map, icg_error *err)
 {
     memset(r, 0, sizeof *r);
     if (a->width != b->width || a->height != b->height)
@@ -23,7 +23,10 @@ icg_status icg_image_diff(const icg_image *a, const icg_image *b, const icg_regi
     for (int y = region->y0; y < region->y1; y++)
         for (int x = region->x0; x < region->x1; x++) {
             size_t i = (size_t)y * a->width + x;
-            double la = icg_luminance(a->rgb + 3 * i), lb = icg_luminance(b->rgb + 3 * i), d = fabs(la - lb);
+            double la = icg_luminance(a->rgb + 3 * i), lb = icg_luminance(b->rgb + 3 * i);
+            if (clamp > 0)
+                la = fmin(la, clamp), lb = fmin(lb, clamp);
+            double d = fabs(la - lb);
             sq += d * d, sum_a += la, sum_b += lb;
             peak = fmax(peak, lb);
             r->max_error = fmax(r->max_error, d);

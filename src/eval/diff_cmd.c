@@ -21,6 +21,8 @@ static void usage(FILE *fp)
             "  --region X0 Y0 X1 Y1   only pixels x in [X0, X1), y in [Y0, Y1), y = 0 the top row\n"
             "  --heatmap F.png        the absolute difference per pixel as a heat map\n"
             "  --scale S              the difference shown brightest in the heat map (default: the largest)\n"
+            "  --clamp L              clamp both images' luminance at L first (e.g. 1: what a display shows, so\n"
+            "                         a small overexposed window's aliased edge does not swamp the error)\n"
             "  -h, --help             this help\n");
 }
 
@@ -31,7 +33,7 @@ int icg_diff_command(int argc, char **argv)
     icg_region region;
     bool has_region = false;
     const char *heatmap = NULL, *files[2];
-    double scale = 0;
+    double scale = 0, clamp = 0;
     int nfiles = 0;
     icg_status st = ICG_OK;
     for (int i = 1; i < argc && !st; i++) {
@@ -43,10 +45,13 @@ int icg_diff_command(int argc, char **argv)
             st = icg_region_parse(argv + i + 1, argc - i - 1, &region, &err);
             has_region = true;
             i += 4;
-        } else if ((!strcmp(o, "--heatmap") || !strcmp(o, "--scale")) && i + 1 >= argc) {
+        } else if ((!strcmp(o, "--heatmap") || !strcmp(o, "--scale") || !strcmp(o, "--clamp")) && i + 1 >= argc) {
             st = icg_error_set(&err, ICG_ERR_INPUT, "%s needs a value", o);
         } else if (!strcmp(o, "--heatmap")) {
             heatmap = argv[++i];
+        } else if (!strcmp(o, "--clamp")) {
+            if (!icg_parse_double(argv[++i], &clamp) || !(clamp > 0))
+                st = icg_error_set(&err, ICG_ERR_INPUT, "--clamp: '%s' is not a luminance above 0", argv[i]);
         } else if (!strcmp(o, "--scale")) {
             if (!icg_parse_double(argv[++i], &scale) || !(scale > 0))
                 st = icg_error_set(&err, ICG_ERR_INPUT, "--scale: '%s' is not a number above 0", argv[i]);
@@ -79,7 +84,7 @@ int icg_diff_command(int argc, char **argv)
         st = icg_error_set(&err, ICG_ERR_NOMEM, "out of memory for the heat map");
     icg_diff_result r;
     if (!st)
-        st = icg_image_diff(&a, &b, has_region ? &region : NULL, &r, map, &err);
+        st = icg_image_diff(&a, &b, has_region ? &region : NULL, clamp, &r, map, &err);
     if (!st) {
         printf("pixels          %zu\n", r.pixels);
         printf("mean            %.6e %.6e\n", r.mean_a, r.mean_b);

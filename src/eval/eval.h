@@ -92,11 +92,13 @@ typedef struct {
     size_t pixels;
 } icg_diff_result;
 
-/* Compares image a with reference b over the region (NULL: all). If
- * abs_map is not NULL it receives width*height absolute luminance
- * differences (outside the region: 0). */
-icg_status icg_image_diff(const icg_image *a, const icg_image *b, const icg_region *region, icg_diff_result *r,
-                          float *abs_map, icg_error *err);
+/* Compares image a with reference b over the region (NULL: all), their
+ * luminances clamped at `clamp` first when it is above 0 (what a display
+ * shows: a tiny overexposed window's aliased edge would otherwise be the
+ * whole error). If abs_map is not NULL it receives width*height absolute
+ * luminance differences (outside the region: 0). */
+icg_status icg_image_diff(const icg_image *a, const icg_image *b, const icg_region *region, double clamp,
+                          icg_diff_result *r, float *abs_map, icg_error *err);
 
 /* The four whole numbers X0 Y0 X1 Y1 of --region: words[0..3], of which
  * `count` are there. */

@@ -186,18 +186,22 @@ static void differences_of_known_images(void **state)
             a.rgb[3 * i + k] = va[i], b.rgb[3 * i + k] = vb[i];
     icg_diff_result r;
     float map[4];
-    assert_int_equal(icg_image_diff(&a, &b, NULL, &r, map, &err), ICG_OK);
+    assert_int_equal(icg_image_diff(&a, &b, NULL, 0, &r, map, &err), ICG_OK);
     assert_float_equal(r.rmse, 1.0, 1e-6);               /* sqrt(4 / 4) */
     assert_float_equal(r.relative_rmse, 1.0 / 1.5, 1e-6); /* mean of b: 1.5 */
     assert_float_equal(r.max_error, 2.0, 1e-6);
     assert_float_equal(r.psnr, 20 * log10(3.0), 1e-5);   /* peak 3 */
     assert_float_equal(map[3], 2.0f, 1e-6);
     icg_region left = {0, 0, 3, 1};
-    assert_int_equal(icg_image_diff(&a, &b, &left, &r, NULL, &err), ICG_OK);
+    assert_int_equal(icg_image_diff(&a, &b, &left, 0, &r, NULL, &err), ICG_OK);
     assert_float_equal(r.rmse, 0, 0);
     assert_true(isinf(r.psnr));
     icg_region bad = {2, 0, 2, 1};
-    assert_int_equal(icg_image_diff(&a, &b, &bad, &r, NULL, &err), ICG_ERR_INPUT);
+    assert_int_equal(icg_image_diff(&a, &b, &bad, 0, &r, NULL, &err), ICG_ERR_INPUT);
+    /* clamped at 1, the overexposed pixel agrees: what a display shows */
+    assert_int_equal(icg_image_diff(&a, &b, NULL, 1, &r, NULL, &err), ICG_OK);
+    assert_float_equal(r.rmse, 0, 0);
+    assert_float_equal(r.mean_b, 1, 1e-6);
     icg_image_free(&a);
     icg_image_free(&b);
 }
