@@ -9,24 +9,25 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 icgrid=${ICGRID:-bin/icgrid}
 
-# folder   key views        path       frames  the scene it must miss
+# folder   key views        path       frames  the scene it must miss  turn weight
 table="
-cornell    walk.keys.vf     walk.vf    120     cornell.rad
-corridor   walk.keys.vf     walk.vf    240     corridor.rad
-gallery    walk.keys.vf     walk.vf    240     gallery.rad
-temple     walk.keys.vf     walk.vf    240     temple.rad
-temple     rotate.keys.vf   rotate.vf  180     temple.rad
+cornell    walk.keys.vf     walk.vf    120     cornell.rad             0
+corridor   walk.keys.vf     walk.vf    240     corridor.rad            0
+gallery    walk.keys.vf     walk.vf    240     gallery.rad             0
+temple     walk.keys.vf     walk.vf    240     temple.rad              0
+temple     rotate.keys.vf   rotate.vf  180     temple.rad              0
+doorway    walk.keys.vf     walk.vf    24      doorway.rad             1
 "
 
 if [[ ${1:-} == --list ]]; then
-    while read -r folder keys path frames scene; do
+    while read -r folder keys path frames scene _; do
         [[ -n $folder && -f scenes/$folder/$keys ]] && echo "$folder/$path scenes/$folder/$scene"
     done <<<"$table"
     exit 0
 fi
 out=${1:-scenes}
-while read -r folder keys path frames scene; do
+while read -r folder keys path frames scene turn; do
     [[ -n $folder && -f scenes/$folder/$keys ]] || continue
     mkdir -p "$out/$folder"
-    "$icgrid" path --frames "$frames" -o "$out/$folder/$path" "scenes/$folder/$keys"
+    "$icgrid" path --frames "$frames" --turn-weight "$turn" -o "$out/$folder/$path" "scenes/$folder/$keys"
 done <<<"$table"

@@ -303,6 +303,17 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
 {
     piece *pcs = path->scratch->pieces;
     int ku = src->ku, kv = src->kv, n = ku * kv;
+    const float *radiance = in->materials[in->lights[src->light].material].color;
+    if (n == 1 && !src->exact) { /* one piece (most hits of a cache record's rays): one ray */
+        piece *pc = &pcs[0];
+        piece_geometry(in, path, q, src, above, sf, 0, 0, pc);
+        if (!(pc->share > 0) && !(pc->spec > 0))
+            return;
+        icg_shadow_transmittance(in, path, above, pc->dir, pc->dist, pc->tr);
+        for (int k = 0; k < 3; k++)
+            out[k] += radiance[k] * pc->tr[k] * (sf->diffuse[k] / PI_F * pc->share + sf->spec_color[k] * pc->spec);
+        return;
+    }
     for (int i = 0; i < n; i++)
         pcs[i].state = 0;
     /* away from the camera a 2 x 2 first test: a cache record averages
@@ -347,7 +358,6 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
             spec[k] += (double)pc->spec * tr[k];
         }
     }
-    const float *radiance = in->materials[in->lights[src->light].material].color;
     for (int k = 0; k < 3; k++) {
         /* the closed form times the visible fraction, or the pieces' own sum */
         double diffuse_psa = src->exact ? (agreed ? src->psa * vis[k] : (share > 0 ? src->psa * seen[k] / share : 0))

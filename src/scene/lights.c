@@ -61,6 +61,13 @@ void icg_light_pieces(const icg_scene *s, int light, const float pos[3], float d
     if (l->kind == ICG_LIGHT_DISTANT) {
         ratio_u = ratio_v = l->size;
     } else if (l->kind == ICG_LIGHT_TRIANGLE || l->kind == ICG_LIGHT_PARALLELOGRAM) {
+        /* a light far enough that even its longest extent is below ds
+         * times the distance to its nearest point is one piece: no need to
+         * find that point (most hits of a cache record's rays) */
+        float d[3] = {l->centre[0] - pos[0], l->centre[1] - pos[1], l->centre[2] - pos[2]};
+        float near = length3(d) - l->size; /* the nearest point is at least this far */
+        if (near > 0 && l->size < ds * near)
+            return;
         /* each side over the distance to the light's nearest point */
         dist = fmaxf(planar_distance(l, pos), 1e-6f * l->size);
         ratio_u = length3(l->side_u) / dist;
