@@ -20,6 +20,10 @@
 #                              (the check that both converge alike; slow: it
 #                              cuts every light at every ambient ray)
 #   --rpict-opts "..."         more rpict options for both Radiance modes
+#   --radiance-scene "F..."    the scene files rpict reads instead of icgrid's:
+#                              the same geometry where icgrid reads a format
+#                              Radiance does not (the temple's PLY meshes:
+#                              scenes/temple/radiance.sh makes their .rtm)
 #
 # Every other option goes to the pipeline as it is (not --mode).  Every run is
 # idempotent, so running the comparison again redoes only what is missing.
@@ -43,7 +47,7 @@ now() { printf '%s' "${EPOCHREALTIME/,/.}"; }
 out=out/compare
 args=()
 region=()
-radiance=0 no_reference=0 rpict_check=1 reference_frames="" rpict_opts=""
+radiance=0 no_reference=0 rpict_check=1 reference_frames="" rpict_opts="" radiance_scene=()
 reference_opts=() radiance_only=()
 while (($#)); do
     case $1 in
@@ -79,12 +83,16 @@ while (($#)); do
             radiance_only+=("$1")
             shift
             ;;
-        --reference-frames | --reference-opts | --rpict-opts)
+        --reference-frames | --reference-opts | --rpict-opts | --radiance-scene)
             (($# >= 2)) || die "$1 needs a value in quotes, e.g. $1 \"...\""
             case $1 in
                 --reference-frames) reference_frames=$2 ;;
                 --reference-opts) read -ra reference_opts <<<"$2" ;;
                 --rpict-opts) rpict_opts=$2 ;;
+                --radiance-scene)
+                    read -ra radiance_scene <<<"$2"
+                    for f in "${radiance_scene[@]}"; do [[ -f $f ]] || die "--radiance-scene: $f is not a file"; done
+                    ;;
             esac
             radiance_only+=("$1")
             shift 2

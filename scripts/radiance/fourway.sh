@@ -4,7 +4,9 @@
 # scripts/radiance/report.sh writes the report from what it leaves.  It reads compare.sh's settings ($out, $args,
 # $icgrid, $walk, $reference_frames, $reference_opts, $rpict_opts) and the
 # pipeline's own record of a run (DIR/singlepass/config), so that Radiance gets
-# exactly the path, scene, size and options icgrid was given.
+# exactly the path, scene, size and options icgrid was given (the scene: the
+# same files, or those of --radiance-scene, the same geometry in Radiance's
+# own formats).
 # shellcheck shell=bash disable=SC2034,SC2154  # compare.sh's variables, and those report.sh reads
 
 # The reference's fixed settings: every sample at the pixel's centre (as the
@@ -185,7 +187,7 @@ radiance_walks() {
         echo "== radiance_$m"
         cmd=("$walk" --mode "$m" --out "$out/radiance_$m" --jobs "$jobs" -x "$width" -y "$height" "${amb_args[@]}")
         [[ -z $more ]] || cmd+=(--rpict-opts "$more")
-        cmd+=("$view_path" "${scenes[@]}")
+        if ((${#radiance_scene[@]})); then cmd+=("$view_path" "${radiance_scene[@]}"); else cmd+=("$view_path" "${scenes[@]}"); fi
         walk_cmd[$m]="scripts/radiance/walk.sh$(printf ' %q' "${cmd[@]:1}")"
         "${cmd[@]}" ||
             {

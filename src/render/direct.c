@@ -1,8 +1,9 @@
 /* direct.c: see direct.h. The steps, for one surface point:
  *
- * 1. Every light's potential: its unoccluded contribution, from the closed
- *    form of its irradiance (scene/light_form.c) or, where there is none,
- *    from a few pieces.
+ * 1. With more lights than are always tested, every light's potential: its
+ *    unoccluded contribution, from the closed form of its irradiance
+ *    (scene/light_form.c) at camera quality, else from a look at a few
+ *    points of it.
  * 2. Radiance's source test (-dt, -dc): lights in order of potential, the
  *    shadow rays of the faint tail skipped once what the next ones could add
  *    is below -dt of what has been found; the skipped ones count with the
@@ -10,13 +11,15 @@
  *    source over the whole render, which makes a pixel depend on the pixels
  *    before it; here it is the point's own, so every frame agrees.
  * 3. Each tested light is cut into pieces (-ds, or --camera-ds at camera
- *    quality), a point in each, one shadow ray to each. Up to 4 x 4 pieces
- *    spread over the light are tested first; when they all agree (all
- *    blocked, or all equally visible) the light is taken as that, which is
- *    what makes fine cuts affordable: only penumbrae pay for every piece.
- * 4. The diffuse part is the closed form times the visible fraction of the
- *    pieces (weighted by their shares), so a wholly visible light is exact;
- *    the glossy part sums the pieces. */
+ *    quality), a point in each, one shadow ray to each, 16 to a packet. Up
+ *    to 4 x 4 pieces spread over the light (2 x 2 away from the camera) are
+ *    tested first; when they all agree (all blocked, or all equally
+ *    visible), and at camera quality so do the light's corners, the light is
+ *    taken as that, which is what makes fine cuts affordable: only penumbrae
+ *    pay for every piece.
+ * 4. At camera quality the diffuse part is the closed form times the visible
+ *    fraction of the pieces (weighted by their shares), so a wholly visible
+ *    light is exact; elsewhere, and for the glossy part, the pieces' sum. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -134,7 +134,9 @@ check "rpict option rpict refuses" 2 "rpict refuses" scripts/compare.sh --radian
     --rpict-opts "-zz" -x 32 -y 24 "$tmp/walk.vf" "$scene"
 check "walk.sh without a mode" 2 "--mode must be shared or independent" scripts/radiance/walk.sh \
     --out "$tmp/bad5" "$tmp/walk.vf" "$scene"
-for d in bad1 bad2 bad3 bad4 bad5; do
+check "a Radiance scene that is no file" 2 "--radiance-scene: $tmp/none.rad is not a file" scripts/compare.sh \
+    --radiance --out "$tmp/bad6" --radiance-scene "$tmp/none.rad" -x 32 -y 24 "$tmp/walk.vf" "$scene"
+for d in bad1 bad2 bad3 bad4 bad5 bad6; do
     [[ ! -e $tmp/$d ]] || bad "a refused run wrote $tmp/$d"
 done
 

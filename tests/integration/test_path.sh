@@ -58,7 +58,7 @@ check "unwritable output" 2 "-o $tmp/no/such/dir/p.vf: cannot write into" "$ICGR
 # the scenes' paths: committed files equal what the tool makes, and miss walls
 scenes/gen/paths.sh "$tmp/paths"
 count=0
-while read -r rel scene; do
+while read -r rel scene kind; do
     made=$tmp/paths/$rel
     count=$((count + 1))
     if ! cmp -s "$made" "scenes/$rel"; then
@@ -66,8 +66,8 @@ while read -r rel scene; do
         fail=$((fail + 1))
     fi
     frames=$(grep -c -- '-vp' "$made")
-    if [[ $frames -lt 120 ]]; then
-        echo "FAIL scenes/$rel has $frames frames, at least 120 wanted"
+    if [[ $kind == walk && $frames -lt 120 ]]; then
+        echo "FAIL scenes/$rel has $frames frames, at least 120 wanted for a walk-through"
         fail=$((fail + 1))
     fi
     check "scenes/$rel misses $scene" 0 "ok" "$ICGRID" path --check "$made" "$scene"
