@@ -143,15 +143,25 @@ get() { # MODE KEY: a value of the run's summary.txt
     sed -n "s/^$2=//p" "$out/$1/summary.txt" | head -n 1
 }
 
-# The makespan to compare: the last run of that mode that did every job.
+# The makespan to compare: the last run of that mode that did every job. A
+# mode whose every run was resumed (killed, then rerun for the missing jobs)
+# has none: its time is estimated as the sum of its job times over its job
+# slots, marked "~" (on a run from scratch the estimate is within 1%: the
+# temple's single pass, 1606.6 s of jobs on 2 slots, took 809.9 s).
 makespan() {
-    local m
+    local m slots
     m=$(get "$1" makespan_full)
-    [[ -n $m ]] || m=$(get "$1" makespan)
+    if [[ -z $m ]]; then
+        # walk.sh's summary says its slots; the pipeline's are in its config
+        slots=$(get "$1" jobs)
+        [[ $slots =~ ^[0-9]+$ ]] || slots=$(sed -n 's/^JOBS=//p' "$out/$1/config" 2>/dev/null | head -n 1)
+        [[ $slots =~ ^[0-9]+$ && $slots -gt 0 ]] || slots=1
+        m=$(awk -v s="$(get "$1" job_seconds)" -v j="$slots" 'BEGIN { if (s + 0 > 0) printf "~%.1f", s / j; else print "-" }')
+    fi
     printf '%s' "$m"
 }
-ratio() { # A B: A / B
-    awk -v a="$1" -v b="$2" 'BEGIN { if (b + 0 > 0) printf "%.2f", a / b; else print "-" }'
+ratio() { # A B: A / B (an estimate's ~ dropped)
+    awk -v a="${1#\~}" -v b="${2#\~}" 'BEGIN { if (b + 0 > 0) printf "%.2f", a / b; else print "-" }'
 }
 
 ms_single=$(makespan singlepass)

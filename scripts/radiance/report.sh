@@ -91,7 +91,8 @@ radiance_report() {
     fi
     echo
     echo "Makespan: the wall clock of the whole run (for icgrid every phase and the evaluation,"
-    echo "for Radiance oconv and every frame), from the last run of each that did every job."
+    echo "for Radiance oconv and every frame), from the last run of each that did every job;"
+    echo "~ marks a mode whose runs were all resumed, its makespan estimated as its job times over its job slots."
     echo "Job times: the sum of every job's own time. BFM and the flicker index:"
     echo "\`icgrid bfm\` over the frames${region[*]:+ (\`${region[*]}\`)}, the same tiles for all (docs/METRICS.md)."
     ((no_reference)) || echo "Relative RMSE: \`icgrid diff --clamp $diff_clamp FRAME REFERENCE\`, the RMSE of luminance over the reference's mean, luminance clamped at $diff_clamp (what a display shows; a small overexposed window's aliased edge would otherwise be all of the error)."

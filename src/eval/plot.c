@@ -69,6 +69,7 @@ icg_status icg_plot_lines(const icg_plot_series *series, int count, const char *
         put_quoted(gp, data);
         fprintf(gp, " index %d with lines lw 1.5 title ", s);
         put_quoted(gp, series[s].name);
+        fprintf(gp, " noenhanced"); /* series are named after folders: an _ is no subscript there */
     }
     fprintf(gp, "\n");
     int rc = pclose(gp);
