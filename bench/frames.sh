@@ -16,6 +16,7 @@ cd "$(dirname "$0")/.."
 icgrid=${ICGRID:-$PWD/bin/icgrid}
 out=${1:-$(mktemp -d)}
 mkdir -p "$out"
+out=$(cd "$out" && pwd) # the scenes' folders are entered for oconv
 width=${FRAMES_SIZE:-160}
 height=$((width * 3 / 4))
 baseline_ref=${FRAMES_BASELINE:-0d466bc}
