@@ -1,7 +1,8 @@
-/* brdf.c: see brdf.h; after Radiance's normal.c (Ward's lobe) and glass.c. */
+/* brdf.c: see brdf.h; after Radiance's normal.c (the W-G-M-D lobe) and glass.c. */
 #include <math.h>
 
 #include "brdf.h"
+#include "base/onb.h"
 
 #define PI_F 3.14159265358979f
 
@@ -9,15 +10,37 @@ static inline float dot3(const float *a, const float *b) { return a[0] * b[0] + 
 
 float icg_ward(const float wo[3], const float wi[3], const float n[3], float alpha2)
 {
-    float ci = dot3(wi, n), co = dot3(wo, n);
-    if (ci <= 0 || co <= 0)
+    if (dot3(wi, n) <= 0 || dot3(wo, n) <= 0)
         return 0;
     float h[3] = {wi[0] + wo[0], wi[1] + wo[1], wi[2] + wo[2]};
-    float hn = dot3(h, n), hh = dot3(h, h);
-    if (hn <= 0)
+    float hn2 = dot3(h, n), hh = dot3(h, h);
+    if (hn2 <= 0)
         return 0;
-    float tan2 = (hh - hn * hn) / (hn * hn);
-    return expf(-tan2 / alpha2) / (4.0f * PI_F * alpha2 * sqrtf(ci * co));
+    hn2 *= hn2;
+    float tan2 = (hh - hn2) / hn2;
+    return expf(-tan2 / alpha2) * hh / (PI_F * alpha2 * hn2 * hn2);
+}
+
+float icg_ward_sample(const float wo[3], const float n[3], float alpha2, float u1, float u2, float wi[3])
+{
+    float tan2 = -alpha2 * logf(fmaxf(u1, 1e-7f)), cos_h = 1.0f / sqrtf(1 + tan2);
+    float sin_h = sqrtf(fmaxf(0, 1 - cos_h * cos_h)), phi = 2 * PI_F * u2, h[3];
+    icg_onb_to_world(n, sin_h * cosf(phi), sin_h * sinf(phi), cos_h, h);
+    float ho = dot3(h, wo);
+    for (int k = 0; k < 3; k++)
+        wi[k] = 2 * ho * h[k] - wo[k];
+    float cos_i = dot3(wi, n), cos_o = dot3(wo, n);
+    /* wi's density is the half vector's, exp(-tan2 / alpha2) / (pi alpha2
+     * cos_h^3), over 4 h.wo; the lobe x cos_i over it leaves
+     * cos_i / (h.wo cos_h), and cos_i + cos_o = 2 h.wo cos_h */
+    if (ho <= 0 || cos_i <= 0 || cos_o <= 0)
+        return 0;
+    return 2 * cos_i / (cos_i + cos_o);
+}
+
+float icg_fresnel_estimate(float cos_i)
+{
+    return fmaxf(expf(-5.85f * cos_i) - 0.00287989916f, 0.0f);
 }
 
 void icg_glass_coefficients(const icg_material *m, float cos_i, float refl[3], float trans[3])

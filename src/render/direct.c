@@ -189,6 +189,8 @@ static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_d
     pc->share = cos_i * ls.solid_angle * src->inv_pieces;
     if (sf->glossy)
         pc->spec = sf->rspec * icg_ward(sf->wo, ls.dir, sf->ns, sf->alpha2) * pc->share;
+    if (sf->fresnel_diffuse) /* only the diffuse part uses the share from here on */
+        pc->share *= 1 - icg_fresnel_estimate(cos_i);
 }
 
 /* The shadow rays of pieces pcs[idx[0..n)] whose geometry is known, 16 at
@@ -412,7 +414,8 @@ static bool source_setup(const icg_integrator *in, const icg_direct_query *q, in
     src->shuffled = false;
     src->pattern = icg_hash_mix(((uint64_t)q->pattern << 32) ^ ((uint64_t)(uint32_t)light << 8) ^
                                 (uint64_t)(src->ku * 17 + src->kv));
-    src->exact = q->fine && icg_light_projected_solid_angle(in->scene, light, above, sf->ns, &src->psa);
+    /* the closed form has no room for a Fresnel factor that varies over the light */
+    src->exact = q->fine && !sf->fresnel_diffuse && icg_light_projected_solid_angle(in->scene, light, above, sf->ns, &src->psa);
     if (!ranked)
         return !src->exact || src->psa > 0 || sf->glossy;
     double lobe = 0, share = !src->exact || sf->glossy ? probe(in, light, above, sf, &lobe) : 0;

@@ -16,6 +16,9 @@ typedef struct {
     const float *spec_color;      /* colour of the specular lobe */
     float rspec, alpha2;          /* specular reflectance, Ward roughness^2 */
     bool glossy;                  /* a rough lobe that light samples must evaluate */
+    bool fresnel_diffuse;         /* smooth and specular (Radiance's SP_PURE with rspec >= FRESTHRESH):
+                                     the diffuse part of each light sample loses what Fresnel
+                                     reflection at its incidence takes, 1 - fresne(cos_i) */
 } icg_surface;
 
 /* How finely and how randomly. Camera quality (`fine`) is for points the

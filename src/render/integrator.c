@@ -184,43 +184,77 @@ static int lobe_side(float rspec, bool fine)
     return !fine ? 1 : rspec >= 0.1f ? 4 : rspec >= 0.03f ? 2 : 1;
 }
 
-/* Ward lobe sampling with Walter's (2005) sample weight. */
+/* Sample i of a rough lobe, try `trial`: at camera quality fixed numbers
+ * from the pattern, the first try stratified on a g x g grid, a second try
+ * anywhere (in the same stratum it would mostly fall below the horizon
+ * again, which would bias the weighted rule low); elsewhere from the path's
+ * stream. */
+static void lobe_numbers(icg_path *path, const ray_state *st, int i, int g, int trial, float *u1, float *u2)
+{
+    if (st->fine) {
+        uint64_t h = icg_hash_mix(((uint64_t)path->pattern << 20) ^ (uint64_t)(0x9100 + i + 64 * trial));
+        float a = (float)(h >> 40) * (1.0f / 16777216.0f), b = (float)((h >> 8) & 0xffffff) * (1.0f / 16777216.0f);
+        if (trial > 0) {
+            *u1 = a, *u2 = b;
+            return;
+        }
+        *u1 = ((float)(i % g) + a) / (float)g;
+        *u2 = ((float)(i / g) + b) / (float)g;
+    } else {
+        *u1 = icg_rng_float(&path->rng), *u2 = icg_rng_float(&path->rng);
+    }
+}
+
+/* Radiance redraws a lobe sample below the horizon up to this many times
+ * (its MAXITER) under its one-sample rule. */
+#define LOBE_TRIALS 10
+
+/* The rough lobe's reflection, sampled (brdf.h: the W-G-M-D lobe and its
+ * weight), by Radiance's rules for -ss. A sample below the horizon is drawn
+ * again (up to LOBE_TRIALS times). Above 1.5 every sample carries its
+ * W-G-M-D weight and the sum is over all the draws, those below the
+ * horizon included, which comes close to the lobe's albedo, the energy the
+ * light samples give it; otherwise (rpict's default, -ss 1) a sample counts
+ * with weight 1 and the sum is over those taken, as if the albedo were 1
+ * (brighter than the weighted rule by up to 10% for roughness 0.2 seen at
+ * 60 degrees). */
 static void shade_glossy(const icg_integrator *in, icg_path *path, const float ng[3], const float ns[3],
                          const float wo[3], const float above[3], const float spec_color[3], float rspec,
                          float alpha2, const ray_state *st, float out[3])
 {
-    float cos_o = fmaxf(dot3(wo, ns), 1e-6f);
     int g = lobe_side(rspec, st->fine), n = g * g;
     ray_state child = specular_child(st, rspec / (float)n, false);
     child.fine = false;
     if (!(child.weight >= MIN_BRANCH_WEIGHT / (float)n))
         return;
+    float ss = in->opt->spec_jitter, sum[3] = {0, 0, 0};
+    bool weighted = ss > 1.5f;
+    int taken = 0, draws = 0;
     for (int i = 0; i < n; i++) {
-        float u1, u2;
-        if (st->fine) { /* stratified, fixed offsets from the pattern */
-            uint64_t h = icg_hash_mix(((uint64_t)path->pattern << 20) ^ (uint64_t)(0x9100 + i));
-            u1 = ((float)(i % g) + (float)(h >> 40) * (1.0f / 16777216.0f)) / (float)g;
-            u2 = ((float)(i / g) + (float)((h >> 8) & 0xffffff) * (1.0f / 16777216.0f)) / (float)g;
-        } else {
-            u1 = icg_rng_float(&path->rng), u2 = icg_rng_float(&path->rng);
+        for (int trial = 0; trial < LOBE_TRIALS; trial++) {
+            float u1, u2, wi[3];
+            draws++;
+            lobe_numbers(path, st, i, g, trial, &u1, &u2);
+            if (ss < 1) /* a narrower lobe, Radiance's -ss below 1 */
+                u1 = 1 - ss * u1;
+            float w = icg_ward_sample(wo, ns, alpha2, u1, u2, wi);
+            if (!(w > 0) || dot3(wi, ng) <= 0)
+                continue;
+            float tmp[3];
+            path->counts->specular++;
+            trace(in, path, above, wi, &child, tmp, NULL);
+            if (!weighted)
+                w = 1;
+            for (int k = 0; k < 3; k++)
+                sum[k] += w * tmp[k];
+            taken++;
+            break;
         }
-        u1 = fmaxf(u1, 1e-7f);
-        float tan2 = -alpha2 * logf(u1), cos_h = 1.0f / sqrtf(1 + tan2);
-        float sin_h = sqrtf(fmaxf(0, 1 - cos_h * cos_h)), phi = 2 * PI_F * u2, h[3], wi[3];
-        icg_onb_to_world(ns, sin_h * cosf(phi), sin_h * sinf(phi), cos_h, h);
-        float ho = dot3(h, wo);
-        for (int k = 0; k < 3; k++)
-            wi[k] = 2 * ho * h[k] - wo[k];
-        float cos_i = dot3(wi, ns);
-        float weight = cos_i > 0 && ho > 0 ? rspec * ho * cos_h * cos_h * cos_h * sqrtf(cos_i / cos_o) : 0;
-        if (!(weight > 0) || dot3(wi, ng) <= 0)
-            continue;
-        float tmp[3];
-        path->counts->specular++;
-        trace(in, path, above, wi, &child, tmp, NULL);
-        for (int k = 0; k < 3; k++)
-            out[k] += weight / (float)n * spec_color[k] * tmp[k];
     }
+    /* weighted: the mean over every draw; one-sample rule: over those taken */
+    int over = weighted ? draws : taken;
+    for (int k = 0; over > 0 && k < 3; k++)
+        out[k] += rspec * spec_color[k] * sum[k] / (float)over;
 }
 
 /* plastic and metal (Radiance normal.c) */
@@ -235,8 +269,9 @@ static void shade_normal(const icg_integrator *in, icg_path *path, const float d
     float spec_color[3], diffuse[3];
     for (int k = 0; k < 3; k++)
         spec_color[k] = m->type == ICG_MAT_METAL ? m->color[k] : 1.0f;
-    if (pure && rspec > 1e-6f) { /* Radiance's Fresnel approximation for smooth surfaces */
-        float fest = fmaxf(expf(-5.85f * cos_o) - 0.00287f, 0.0f);
+    bool fresnel = pure && rspec >= ICG_FRESNEL_THRESHOLD;
+    if (fresnel) { /* Radiance's Fresnel approximation for smooth surfaces */
+        float fest = icg_fresnel_estimate(cos_o);
         rspec += fest * (1 - rspec);
         for (int k = 0; k < 3; k++)
             spec_color[k] = spec_color[k] * (1 - fest) + fest;
@@ -246,7 +281,7 @@ static void shade_normal(const icg_integrator *in, icg_path *path, const float d
     float alpha2 = m->roughness * m->roughness;
     bool glossy = !pure && rspec > 1e-6f;
     if (in->light_count > 0) {
-        icg_surface sf = {ns, ng, wo, diffuse, spec_color, rspec, alpha2, glossy};
+        icg_surface sf = {ns, ng, wo, diffuse, spec_color, rspec, alpha2, glossy, fresnel};
         icg_direct_query q = {st->fine, path->pattern, st->weight};
         icg_direct_light(in, path, above, &sf, &q, out);
     }

@@ -62,6 +62,10 @@ typedef struct {
     int ambient_bounces;        /* -ab: diffuse bounces computed, exactly */
     float ambient_value[3];     /* -av: added where the bounces run out */
     int max_reflections;        /* -lr: specular events along a path */
+    float spec_jitter;          /* -ss: Radiance's specular sampling of rough lobes: above 1.5 the
+                                   samples are weighted (W-G-M-D), otherwise Radiance's one-sample
+                                   rule (weight 1, redrawn below the horizon); below 1 the lobe's
+                                   spread is scaled down (0: the mirror direction) */
     int samples_per_pixel;      /* --spp: jittered (stratified when a square) */
     float pixel_jitter;         /* -pj: 1 spreads samples over the pixel, 0 puts them at its centre */
     /* direct light (docs/RENDERING.md, "Direct light"), Radiance's meanings */

@@ -43,5 +43,9 @@ expect_error "no scene file" \
     "no scene files given" -vf "$vf"
 expect_error "missing view file" \
     "tests/bad/does-not-exist.vf: cannot open view file" -vf tests/bad/does-not-exist.vf scenes/cornell/cornell.rad
+expect_error "specular sampling that is no number" \
+    "-ss: 'lots' is not a number from 0 to 1000" -ss lots -vf "$vf" scenes/cornell/cornell.rad
+expect_error "negative specular sampling" \
+    "-ss: '-1' is not a number from 0 to 1000" -ss -1 -vf "$vf" scenes/cornell/cornell.rad
 
 [[ $fail -eq 0 ]]

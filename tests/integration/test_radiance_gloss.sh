@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Rough reflection against Radiance 6.0's rpict, band by band: a sphere of
+# metal or plastic seen from far away (tests/tools/bands: centre, middle and
+# rim of the sphere), -ab 0, in a uniform glow (the lobe sampled, at rpict's
+# -ss 1 and at -ss 4) and lit by a small lamp (the lobe evaluated for light
+# samples). Each band's mean luminance within 2% of rpict's. Prints the table.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+: "${ICGRID:?set ICGRID to bin/icgrid}" "${TOOLS:?set TOOLS to the folder of bands}"
+# shellcheck source=tests/radiance/env.sh
+. tests/radiance/env.sh
+radiance_env
+
+size=48
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+view="-vtv -vp 0 -100 0 -vd 0 1 0 -vu 0 0 1 -vh 1.2732 -vv 1.2732" # the unit sphere fills 0.9 of the width
+environments=(
+    "glow:void glow env 0 0 4 1 1 1 0|env bubble sky 0 0 4 0 0 0 500"
+    "lamp:void light lamp 0 0 3 500 500 500|lamp sphere bulb 0 0 4 -1.5 -4 1.5 0.3"
+)
+materials=(
+    "metal 0 0 5 .8 .6 .3 .9 .1"
+    "metal 0 0 5 .5 .5 .5 .9 .2"
+    "plastic 0 0 5 .5 .5 .5 .2 .15"
+    "plastic 0 0 5 .3 .3 .3 .5 .05"
+    "metal 0 0 5 .8 .8 .8 .9 0"
+)
+failed=0
+for env in "${environments[@]}"; do
+    name=${env%%:*}
+    for ss in 1 4; do
+        [[ $name == lamp && $ss == 4 ]] && continue # no lobe samples to weigh under a lamp alone
+        for mat in "${materials[@]}"; do
+            scene=$out/scene.rad
+            tr '|' '\n' <<<"${env#*:}" >"$scene"
+            echo "void $mat" | sed 's/^void \([a-z]*\)/void \1 ball_mat/' >>"$scene"
+            echo "ball_mat sphere ball 0 0 4 0 0 0 1" >>"$scene"
+            oconv "$scene" >"$out/scene.oct"
+            # shellcheck disable=SC2086 # the view is a list of options
+            rpict $view -x $((8 * size)) -y $((8 * size)) -ab 0 -ps 1 -pj 0 -lw 0 -dj 1 -ds 0.01 -ss $ss "$out/scene.oct" \
+                >"$out/rpict.hdr" 2>"$out/rpict.log"
+            # shellcheck disable=SC2086
+            "$ICGRID" render $view -x $((8 * size)) -y $((8 * size)) -ab 0 -ss $ss -q -o "$out/icgrid.exr" "$scene"
+            read -r _ ic _ im _ ir < <("$TOOLS/bands" "$out/icgrid.exr")
+            read -r _ rc _ rm _ rr < <("$TOOLS/bands" "$out/rpict.hdr")
+            line=$(awk -v a="$ic $im $ir" -v b="$rc $rm $rr" 'BEGIN {
+                split(a, x); split(b, y); bad = 0; s = ""
+                for (i = 1; i <= 3; i++) {
+                    r = y[i] > 0 ? x[i] / y[i] : (x[i] > 0 ? 99 : 1)
+                    s = s sprintf(" %.3f", r)
+                    if (r < 0.98 || r > 1.02) bad = 1
+                }
+                print s, (bad ? "FAIL" : "ok") }')
+            [[ $line == *FAIL ]] && failed=1
+            echo "gloss: $name -ss $ss $mat: icgrid / rpict centre, middle, rim$line"
+        done
+    done
+done
+exit $failed
