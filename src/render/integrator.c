@@ -58,7 +58,10 @@ void icg_integrator_init(icg_integrator *in, const icg_scene *scene, const icg_r
 typedef struct {
     int bounces;          /* diffuse bounces left (-ab) */
     int spec_depth;       /* specular events so far (-lr) */
-    bool count_emitters;  /* sampled emitters are seen: camera rays, pure specular chains */
+    bool count_emitters;  /* sampled emitters are seen: camera rays and the pure specular chains
+                             that descend from them; once a path has made a diffuse bounce or a
+                             rough-lobe sample, never again (Radiance's badcomponent(): their
+                             light arrives through the direct calculation) */
     bool fine;            /* camera quality: seen from the camera, directly or through mirrors and glass */
     float weight;         /* the luminance of every coefficient so far: what the pixel sees of this ray */
 } ray_state;
@@ -92,10 +95,17 @@ static ray_state specular_child(const ray_state *st, float coefficient, bool see
     return c;
 }
 
+/* A planar mirror's image of a light source is light Radiance delivers
+ * through a virtual source (-dv), to every point the mirror sees the source
+ * for; icgrid has no virtual sources yet, so a path that reaches a flat
+ * mirror keeps counting what it finds beyond (noisier, the same light on
+ * average). Curved mirrors get no virtual sources in Radiance either: past a
+ * diffuse bounce their images of sources are dropped, as Radiance drops them. */
 static void shade_mirror(const icg_integrator *in, icg_path *path, const float dir[3], const float ns[3],
-                         const float above[3], const icg_material *m, const ray_state *st, float out[3])
+                         const float above[3], const icg_material *m, bool flat, const ray_state *st,
+                         float out[3])
 {
-    ray_state child = specular_child(st, icg_luminance_f(m->color), true);
+    ray_state child = specular_child(st, icg_luminance_f(m->color), st->count_emitters || flat);
     if (!(child.weight >= MIN_BRANCH_WEIGHT))
         return;
     float r[3], tmp[3];
@@ -114,7 +124,7 @@ static void shade_glass(const icg_integrator *in, icg_path *path, const float di
 {
     float refl[3], trans[3], wo[3] = {-dir[0], -dir[1], -dir[2]}, tmp[3];
     icg_glass_coefficients(m, dot3(wo, ns), refl, trans);
-    ray_state reflected = specular_child(st, icg_luminance_f(refl), true);
+    ray_state reflected = specular_child(st, icg_luminance_f(refl), st->count_emitters);
     if (reflected.weight >= MIN_BRANCH_WEIGHT) {
         float r[3];
         reflect(dir, ns, r);
@@ -291,7 +301,7 @@ static void shade_normal(const icg_integrator *in, icg_path *path, const float d
         if (glossy) {
             shade_glossy(in, path, ng, ns, wo, above, spec_color, rspec, alpha2, st, out);
         } else {
-            ray_state child = specular_child(st, rspec, true);
+            ray_state child = specular_child(st, rspec, st->count_emitters);
             float wi[3], tmp[3];
             reflect(dir, ns, wi);
             if (child.weight >= MIN_BRANCH_WEIGHT && dot3(wi, ng) > 0) {
@@ -326,7 +336,7 @@ static void shade(const icg_integrator *in, icg_path *path, const float dir[3], 
     bool may_reflect = st->spec_depth < in->opt->max_reflections;
     if (m->type == ICG_MAT_MIRROR) {
         if (may_reflect)
-            shade_mirror(in, path, dir, ns, above, m, st, out);
+            shade_mirror(in, path, dir, ns, above, m, hit->flat, st, out);
     } else if (m->type == ICG_MAT_GLASS) {
         if (may_reflect)
             shade_glass(in, path, dir, hit, ng, ns, above, m, st, out);

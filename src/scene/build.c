@@ -109,6 +109,7 @@ static void fill_hit(const icg_scene *s, const float org[3], const float dir[3],
         hit->pos[k] = org[k] + t * dir[k];
     hit->geom_id = geom;
     hit->prim_id = prim;
+    hit->flat = geom == s->triangle_geom && !s->triangle_smooth[prim];
     if (geom == s->triangle_geom) {
         icg_triangle_geometry(s, prim, hit->geo_normal, NULL);
         hit->material = s->triangle_material[prim];

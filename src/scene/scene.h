@@ -85,6 +85,7 @@ typedef struct {
     bool front;          /* dot(dir, geo_normal) < 0 */
     int material;
     int light;           /* index into lights[] when the surface is a sampled emitter, else -1 */
+    bool flat;           /* a facet of a polygon or of a mesh without vertex normals */
     unsigned geom_id, prim_id;
 } icg_hit;
 

@@ -19,13 +19,14 @@
 #     tests/flicker/expected.txt (noise has come back).
 #
 # FLICKER_UPDATE=1 prints the lines to put in expected.txt instead of
-# checking them. Needs ICGRID and Radiance 6.0 (pyradiance:
+# checking them; FLICKER_KEEP=DIR keeps the runs in DIR. Needs ICGRID and Radiance 6.0 (pyradiance:
 # tests/radiance/env.sh).
 set -euo pipefail
 : "${ICGRID:?set ICGRID to the icgrid executable}"
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/icgrid-flicker.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
+# FLICKER_KEEP=DIR keeps the runs there (frames, bfm output) to look at
+trap '[[ -z ${FLICKER_KEEP:-} ]] || cp -r "$tmp" "$FLICKER_KEEP"; rm -rf "$tmp"' EXIT
 
 flicker_expected=tests/flicker/expected.txt
 
@@ -117,8 +118,12 @@ case ${1:-} in
         # through a doorway by a lamp in the next room)
         flicker_walk doorway scenes/doorway/doorway.rad scenes/doorway/walk.keys.vf 12 3 "${ambient[@]}" ;;
     glass) # the same through a glass screen (scenes/doorway/glass.rad: the back
-        # wall's penumbrae seen through the pane, room A reflected in it)
-        flicker_walk glass scenes/doorway/glass.rad scenes/doorway/walk.keys.vf 12 3 "${ambient[@]}" ;;
+        # wall's penumbrae seen through the pane, room A reflected in it), half
+        # the doorway walk's length (1.2 cm a frame, as scenes/doorway/walk.vf):
+        # at 2.4 cm a frame the camera's motion past the pane's edges alone was
+        # a flicker index of 3.0e-3 (-ab 0), so that the two-pass frames, 0.7e-3
+        # above it, sat at 0.49 to 0.52 x the single pass by that motion alone
+        flicker_walk glass scenes/doorway/glass.rad tests/flicker/glass.keys.vf 12 3 "${ambient[@]}" ;;
     indirect) # through a room lit only indirectly (scenes/checks/indirect.rad: a
         # panel shining at the ceiling, a baffle hiding it)
         flicker_walk indirect scenes/checks/indirect.rad tests/flicker/indirect.keys.vf 12 3 "${ambient[@]}" ;;

@@ -2,7 +2,7 @@
  * Radiance picture converted to raw floats (`pvalue -h -H -df -o pic.hdr >
  * pic.raw`, top row first). Prints the mean luminance of both, their ratio
  * and the per-pixel relative RMSE (RMSE of luminance over the reference's
- * mean luminance). With --clamp X, pixels where either image is brighter
+ * mean luminance), and both images' largest luminance. With --clamp X, pixels where either image is brighter
  * than X, and their eight neighbours, are left out (a visible light and its
  * edges, whose anti-aliasing differs between sample counts, would swamp
  * the error of the rest). */
@@ -97,7 +97,7 @@ static int compare(icg_image *img, FILE *fp, const char *name)
                     if (y + dy >= 0 && y + dy < h && x + dx >= 0 && x + dx < w)
                         skip[(size_t)(y + dy) * (size_t)w + (size_t)(x + dx)] = 1;
         }
-    double sa = 0, sb = 0, se = 0;
+    double sa = 0, sb = 0, se = 0, xa = 0, xb = 0;
     size_t used = 0;
     for (size_t i = 0; i < n; i++) {
         double a = icg_luminance(img->rgb + 3 * i), b = icg_luminance(ref + 3 * i);
@@ -106,12 +106,14 @@ static int compare(icg_image *img, FILE *fp, const char *name)
         sa += a;
         sb += b;
         se += (a - b) * (a - b);
+        xa = a > xa ? a : xa;
+        xb = b > xb ? b : xb;
         used++;
     }
     n = used ? used : 1;
     double ma = sa / (double)n, mb = sb / (double)n;
-    printf("icgrid_mean %.6g reference_mean %.6g ratio %.4f rel_rmse %.4f\n", ma, mb, ma / mb,
-           sqrt(se / (double)n) / mb);
+    printf("icgrid_mean %.6g reference_mean %.6g ratio %.4f rel_rmse %.4f icgrid_max %.6g reference_max %.6g\n", ma,
+           mb, ma / mb, sqrt(se / (double)n) / mb, xa, xb);
     free(skip);
     free(ref);
     icg_image_free(img);
