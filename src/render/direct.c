@@ -52,6 +52,7 @@ typedef struct {
     bool shuffled;        /* perm_u, perm_v are set */
     unsigned char perm_u[ICG_MAX_PIECES_PER_SIDE], perm_v[ICG_MAX_PIECES_PER_SIDE];
     double psa;           /* projected solid angle: closed form, or an estimate */
+    float reach;          /* a glow's radius: no light from its points farther than this (else infinite) */
     bool exact;           /* psa is the closed form */
     float potential[3];   /* unoccluded contribution */
     float brightness;     /* its luminance: the sort key */
@@ -167,6 +168,21 @@ static void jitter(const icg_integrator *in, icg_path *path, const icg_direct_qu
     *jv = 0.5f + dj * (b - 0.5f);
 }
 
+/* Whether a glow's sample is beyond its radius: by the distance to the
+ * sample on a planar glow, to the centre of a sphere or other quadric (where
+ * Radiance's samples of a sphere lie, on the disc through its centre). */
+static bool beyond_reach(const icg_integrator *in, const source *src, const float above[3],
+                         const icg_light_sample *ls)
+{
+    if (isinf(src->reach))
+        return false;
+    const icg_light *l = &in->lights[src->light];
+    if (l->kind != ICG_LIGHT_QUADRIC)
+        return ls->distance > src->reach;
+    float d[3] = {l->centre[0] - above[0], l->centre[1] - above[1], l->centre[2] - above[2]};
+    return dot3(d, d) > src->reach * src->reach;
+}
+
 /* The point in piece (iu, iv) of source src, its share and its glossy weight. */
 static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_direct_query *q, source *src,
                            const float above[3], const icg_surface *sf, int iu, int iv, piece *pc)
@@ -180,7 +196,7 @@ static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_d
         !(ls.solid_angle > 0))
         return;
     float cos_i = dot3(ls.dir, sf->ns);
-    if (cos_i <= 0 || dot3(ls.dir, sf->ng) <= 0)
+    if (cos_i <= 0 || dot3(ls.dir, sf->ng) <= 0 || beyond_reach(in, src, above, &ls))
         return;
     memcpy(pc->dir, ls.dir, sizeof pc->dir);
     pc->dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - in->offset;
@@ -414,8 +430,14 @@ static bool source_setup(const icg_integrator *in, const icg_direct_query *q, in
     src->shuffled = false;
     src->pattern = icg_hash_mix(((uint64_t)q->pattern << 32) ^ ((uint64_t)(uint32_t)light << 8) ^
                                 (uint64_t)(src->ku * 17 + src->kv));
-    /* the closed form has no room for a Fresnel factor that varies over the light */
-    src->exact = q->fine && !sf->fresnel_diffuse && icg_light_projected_solid_angle(in->scene, light, above, sf->ns, &src->psa);
+    /* a glow lights points within its radius only, piece by piece as
+     * Radiance tests each sample's distance (source.c, SPROX) */
+    const icg_material *lm = &in->materials[in->lights[light].material];
+    src->reach = lm->type == ICG_MAT_GLOW ? lm->glow_radius : INFINITY;
+    /* the closed form has no room for a Fresnel factor that varies over the
+     * light, nor for a glow's radius cutting through it */
+    src->exact = q->fine && !sf->fresnel_diffuse && isinf(src->reach) &&
+                 icg_light_projected_solid_angle(in->scene, light, above, sf->ns, &src->psa);
     if (!ranked)
         return !src->exact || src->psa > 0 || sf->glossy;
     double lobe = 0, share = !src->exact || sf->glossy ? probe(in, light, above, sf, &lobe) : 0;

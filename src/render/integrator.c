@@ -314,14 +314,28 @@ static void shade_normal(const icg_integrator *in, icg_path *path, const float d
     }
 }
 
+/* Whether a ray sees the emitter it hit (docs/RENDERING.md, "Which rays see
+ * light sources"): camera rays and pure specular chains from the camera see
+ * every one; a path past a diffuse bounce or a lobe sample only what direct
+ * light does not sample for it: a glow of radius 0, or one farther away than
+ * its radius (Radiance's distglow), never a glow of negative radius. */
+static bool emitter_seen(const icg_material *m, const icg_hit *hit, const ray_state *st)
+{
+    if (!hit->front)
+        return false;
+    if (st->count_emitters)
+        return true;
+    if (m->type == ICG_MAT_GLOW)
+        return m->glow_radius >= 0 && hit->t > m->glow_radius;
+    return hit->light < 0;
+}
+
 static void shade(const icg_integrator *in, icg_path *path, const float dir[3], const icg_hit *hit,
                   const ray_state *st, float out[3])
 {
     const icg_material *m = &in->materials[hit->material];
     out[0] = out[1] = out[2] = 0;
-    /* an emitter that direct lighting samples is counted there, so a
-     * diffuse or glossy bounce that finds it adds nothing */
-    if (hit->front && (hit->light < 0 || st->count_emitters))
+    if (emitter_seen(m, hit, st))
         memcpy(out, m->emission, 3 * sizeof(float));
     if (m->type == ICG_MAT_LIGHT || m->type == ICG_MAT_GLOW)
         return;

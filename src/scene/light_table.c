@@ -1,5 +1,5 @@
 /* light_table.c: the sampled emitters of a scene. Every `light` surface,
- * `glow` with a radius and `light` source becomes an entry; the two
+ * `glow` with a positive radius and `light` source becomes an entry; the two
  * triangles of a rectangle (any parallelogram) become one planar light, so
  * its pieces are cut along its own sides, as Radiance cuts a polygon source. */
 #include <math.h>
@@ -10,7 +10,7 @@
 
 static bool sampled_emitter(const icg_material *m)
 {
-    return m->type == ICG_MAT_LIGHT || (m->type == ICG_MAT_GLOW && m->glow_radius != 0);
+    return m->type == ICG_MAT_LIGHT || (m->type == ICG_MAT_GLOW && m->glow_radius > 0);
 }
 
 static const float *vertex(const icg_scene *s, uint32_t v) { return s->vertices + 3 * v; }

@@ -186,7 +186,9 @@ void icg_scene_background(const icg_scene *s, const float dir[3], bool count_sam
     if (best < 0)
         return;
     const icg_material *m = &s->materials[s->distants[best].material];
-    if (m->type == ICG_MAT_LIGHT && !count_sampled)
+    /* past a diffuse bounce: a light source is sampled instead, and a glow
+     * of negative radius never lights anything (Radiance's badcomponent) */
+    if (!count_sampled && (m->type == ICG_MAT_LIGHT || (m->type == ICG_MAT_GLOW && m->glow_radius < 0)))
         return;
     memcpy(radiance, m->color, 3 * sizeof(float));
 }

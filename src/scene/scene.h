@@ -15,7 +15,7 @@ typedef enum {
     ICG_MAT_MIRROR,  /* perfect specular reflection scaled by colour */
     ICG_MAT_GLASS,   /* thin pane: Fresnel reflection and straight transmission */
     ICG_MAT_LIGHT,   /* emits radiance `color` on the front side; sampled as a light */
-    ICG_MAT_GLOW     /* emits radiance `color`; sampled only within glow_radius */
+    ICG_MAT_GLOW     /* emits radiance `color`; a light source only within glow_radius */
 } icg_material_type;
 
 typedef struct {
@@ -25,7 +25,10 @@ typedef struct {
     float specularity;   /* plastic, metal: fraction reflected specularly */
     float roughness;     /* plastic, metal: Ward alpha (rms slope); 0 is a perfect mirror lobe */
     float ior;           /* glass: refractive index (1.52 unless given) */
-    float glow_radius;   /* glow: > 0 light source within this distance, 0 never sampled, < 0 everywhere */
+    float glow_radius;   /* glow (Radiance's maxrad): > 0 a light source for points within this distance
+                            and seen beyond it, 0 never a source and seen by every ray (skies), < 0
+                            never lights anything: seen only from the camera and through pure
+                            specular chains from it */
     float emission[3];   /* emitted radiance on the front side: `color` for light and glow, else 0
                             (tests set it on reflecting materials to build furnaces) */
 } icg_material;

@@ -4,7 +4,8 @@
 # Cornell box, a room with a mirror, a room lit only indirectly (one and
 # three bounces), a sunlit exterior, the quadrics, and a sunlit room with a
 # mirror sphere, a gold sphere and a window pane (Radiance's visibility rules:
-# no fireflies, every pixel within 2 x rpict's brightest). Prints the table.
+# no fireflies, every pixel within 2 x rpict's brightest), and the three kinds
+# of glow (radius positive, zero, negative). Prints the table.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
@@ -22,6 +23,7 @@ cases=(
     "scenes/checks/quadrics.rad scenes/checks/quadrics.vf 1 128 256"
     "scenes/checks/sphere_disc.rad scenes/checks/sphere_disc.vf 3 64 256"
     "scenes/checks/sunroom.rad scenes/checks/sunroom.vf 1 256 256"
+    "scenes/checks/glows.rad scenes/checks/glows.vf 1 256 256"
 )
 for c in "${cases[@]}"; do
     read -r scene view ab ad spp <<<"$c"
