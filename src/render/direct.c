@@ -53,6 +53,7 @@ typedef struct {
     unsigned char perm_u[ICG_MAX_PIECES_PER_SIDE], perm_v[ICG_MAX_PIECES_PER_SIDE];
     double psa;           /* projected solid angle: closed form, or an estimate */
     float reach;          /* a glow's radius: no light from its points farther than this (else infinite) */
+    const icg_material *spot; /* a spotlight's material, else NULL */
     bool exact;           /* psa is the closed form */
     float potential[3];   /* unoccluded contribution */
     float brightness;     /* its luminance: the sort key */
@@ -198,11 +199,19 @@ static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_d
     float cos_i = dot3(ls.dir, sf->ns);
     if (cos_i <= 0 || dot3(ls.dir, sf->ng) <= 0 || beyond_reach(in, src, above, &ls))
         return;
+    float spot = 1;
+    if (src->spot) { /* Radiance's spotout() and its focus: as if the light stood farther back */
+        const icg_material *m = src->spot;
+        if (-dot3(ls.dir, m->spot_aim) < m->spot_cos)
+            return;
+        float d = ls.distance / (ls.distance + m->spot_focus);
+        spot = d * d;
+    }
     memcpy(pc->dir, ls.dir, sizeof pc->dir);
     pc->dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - in->offset;
     if (!(pc->dist > 0))
         return;
-    pc->share = cos_i * ls.solid_angle * src->inv_pieces;
+    pc->share = cos_i * ls.solid_angle * src->inv_pieces * spot;
     if (sf->glossy)
         pc->spec = sf->rspec * icg_ward(sf->wo, ls.dir, sf->ns, sf->alpha2) * pc->share;
     if (sf->fresnel_diffuse) /* only the diffuse part uses the share from here on */
@@ -434,9 +443,10 @@ static bool source_setup(const icg_integrator *in, const icg_direct_query *q, in
      * Radiance tests each sample's distance (source.c, SPROX) */
     const icg_material *lm = &in->materials[in->lights[light].material];
     src->reach = lm->type == ICG_MAT_GLOW ? lm->glow_radius : INFINITY;
+    src->spot = lm->spot ? lm : NULL;
     /* the closed form has no room for a Fresnel factor that varies over the
-     * light, nor for a glow's radius cutting through it */
-    src->exact = q->fine && !sf->fresnel_diffuse && isinf(src->reach) &&
+     * light, nor for a glow's radius or a spotlight's cone cutting through it */
+    src->exact = q->fine && !sf->fresnel_diffuse && isinf(src->reach) && !src->spot &&
                  icg_light_projected_solid_angle(in->scene, light, above, sf->ns, &src->psa);
     if (!ranked)
         return !src->exact || src->psa > 0 || sf->glossy;

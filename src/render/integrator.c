@@ -318,10 +318,13 @@ static void shade_normal(const icg_integrator *in, icg_path *path, const float d
  * light sources"): camera rays and pure specular chains from the camera see
  * every one; a path past a diffuse bounce or a lobe sample only what direct
  * light does not sample for it: a glow of radius 0, or one farther away than
- * its radius (Radiance's distglow), never a glow of negative radius. */
-static bool emitter_seen(const icg_material *m, const icg_hit *hit, const ray_state *st)
+ * its radius (Radiance's distglow), never a glow of negative radius; a
+ * spotlight only from within its cone. */
+static bool emitter_seen(const icg_material *m, const float dir[3], const icg_hit *hit, const ray_state *st)
 {
     if (!hit->front)
+        return false;
+    if (m->spot && -dot3(dir, m->spot_aim) < m->spot_cos) /* outside a spotlight's cone: dark */
         return false;
     if (st->count_emitters)
         return true;
@@ -335,7 +338,7 @@ static void shade(const icg_integrator *in, icg_path *path, const float dir[3], 
 {
     const icg_material *m = &in->materials[hit->material];
     out[0] = out[1] = out[2] = 0;
-    if (emitter_seen(m, hit, st))
+    if (emitter_seen(m, dir, hit, st))
         memcpy(out, m->emission, 3 * sizeof(float));
     if (m->type == ICG_MAT_LIGHT || m->type == ICG_MAT_GLOW)
         return;

@@ -46,7 +46,7 @@ static icg_status check_color(const where *w, const double *c, const char *what,
 }
 
 static icg_status add_material(icg_scene *s, const where *w, int nstr, int nint, int nreal,
-                               const double *r, icg_error *err)
+                               const double *r, const icg_xform *xf, icg_error *err)
 {
     icg_material m;
     memset(&m, 0, sizeof m);
@@ -72,6 +72,25 @@ static icg_status add_material(icg_scene *s, const where *w, int nstr, int nint,
             (st = check_color(w, r, t[0] == 'm' ? "reflectance" : "radiance", err)))
             return st;
         m.type = t[0] == 'm' ? ICG_MAT_MIRROR : ICG_MAT_LIGHT;
+    } else if (!strcmp(t, "spotlight")) {
+        /* Radiance's spotlight: a light that emits within a cone only, its
+         * intensity falling as if it stood `focus` behind its surface */
+        if ((st = check_counts(w, nstr, nint, nreal, 7, err)) || (st = check_color(w, r, "radiance", err)))
+            return st;
+        if (!(r[3] > 0 && r[3] <= 360))
+            return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "cone angle must be in (0, 360] degrees, got %g",
+                                 WHERE_ARGS(w), r[3]);
+        float aim[3] = {(float)r[4], (float)r[5], (float)r[6]}, world[3];
+        icg_xform_vector(xf, aim, world);
+        float len = sqrtf(world[0] * world[0] + world[1] * world[1] + world[2] * world[2]);
+        if (!(len > 0))
+            return bad(err, w, "a spotlight needs a direction vector that is not zero");
+        m.type = ICG_MAT_LIGHT;
+        m.spot = true;
+        m.spot_cos = cosf((float)(r[3] * M_PI / 360));
+        for (int k = 0; k < 3; k++)
+            m.spot_aim[k] = world[k] / len;
+        m.spot_focus = len;
     } else if (!strcmp(t, "glass")) {
         if (nreal != 3 && nreal != 4)
             return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "needs 3 or 4 real arguments, got %d",
@@ -211,6 +230,8 @@ static icg_status add_source(icg_scene *s, const where *w, int material, int nst
     icg_material_type mt = s->materials[material].type;
     if (mt != ICG_MAT_LIGHT && mt != ICG_MAT_GLOW)
         return bad(err, w, "a source needs a light or glow material");
+    if (s->materials[material].spot)
+        return bad(err, w, "a distant source cannot be a spotlight (Radiance only warns and then aims it oddly)");
     if (!(r[3] > 0 && r[3] <= 360))
         return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "angle must be in (0, 360] degrees, got %g",
                              WHERE_ARGS(w), r[3]);
@@ -258,13 +279,14 @@ static int is_one_of(const char *t, const char *const *list)
     return 0;
 }
 
-static const char *const material_types[] = {"plastic", "metal", "mirror", "glass", "light", "glow", NULL};
+static const char *const material_types[] = {"plastic", "metal", "mirror", "glass", "light", "glow", "spotlight",
+                                             NULL};
 static const char *const surface_types[] = {"polygon", "sphere", "bubble", "ring", "cylinder", "tube",
                                             "cone", "cup", "source", "mesh", NULL};
 /* Radiance types icgrid knows of but does not render: a clearer message than "unknown". */
 static const char *const unsupported_types[] = {
     "plastic2", "metal2", "trans", "trans2", "dielectric", "interface", "plasfunc", "metfunc",
-    "transfunc", "plasdata", "metdata", "transdata", "BRTDfunc", "BSDF", "aBSDF", "illum", "spotlight",
+    "transfunc", "plasdata", "metdata", "transdata", "BRTDfunc", "BSDF", "aBSDF", "illum",
     "prism1", "prism2", "mist", "antimatter", "texfunc", "texdata", "colorfunc", "brightfunc",
     "colordata", "colorpict", "brightdata", "colortext", "brighttext", "mixfunc", "mixdata",
     "mixpict", "mixtext", "instance", "alias", "ashik2", "WGMDfunc", NULL};
@@ -284,7 +306,7 @@ icg_status icg_primitive_add(icg_scene *s, const char *modifier, const char *typ
             return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "undefined modifier '%s'", WHERE_ARGS(&w), modifier);
         if (strlen(name) >= sizeof s->materials[0].name)
             return bad(err, &w, "material name longer than 63 characters");
-        return add_material(s, &w, nstr, nint, nreal, reals, err);
+        return add_material(s, &w, nstr, nint, nreal, reals, xf, err);
     }
     if (is_one_of(type, surface_types)) {
         if (!is_void && material < 0)

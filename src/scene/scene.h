@@ -29,6 +29,11 @@ typedef struct {
                             and seen beyond it, 0 never a source and seen by every ray (skies), < 0
                             never lights anything: seen only from the camera and through pure
                             specular chains from it */
+    bool spot;           /* a light from a `spotlight`: it emits within a cone only */
+    float spot_cos;      /* spotlight: cos of half its cone angle */
+    float spot_aim[3];   /* spotlight: unit direction of its cone (transformed by the xform it was read under) */
+    float spot_focus;    /* spotlight: length of its direction vector, the distance behind the light from
+                            which its intensity falls off (Radiance's flen) */
     float emission[3];   /* emitted radiance on the front side: `color` for light and glow, else 0
                             (tests set it on reflecting materials to build furnaces) */
 } icg_material;
