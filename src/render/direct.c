@@ -107,10 +107,13 @@ void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, const fl
         if (!icg_scene_intersect(in->scene, p, dir, 0, dist, &h))
             return;
         const icg_material *m = &in->materials[h.material];
-        if (m->type != ICG_MAT_GLASS)
+        if (m->type == ICG_MAT_ILLUM) /* another light's illum: its alternate material, or nothing */
+            m = m->alternate >= 0 ? &in->materials[m->alternate] : NULL;
+        if (m && m->type != ICG_MAT_GLASS)
             break;
-        float refl[3], t[3];
-        icg_glass_coefficients(m, fabsf(dot3(dir, h.geo_normal)), refl, t);
+        float refl[3], t[3] = {1, 1, 1};
+        if (m)
+            icg_glass_coefficients(m, fabsf(dot3(dir, h.geo_normal)), refl, t);
         for (int k = 0; k < 3; k++)
             tr[k] *= t[k];
         for (int k = 0; k < 3; k++)

@@ -43,7 +43,7 @@ void icg_integrator_init(icg_integrator *in, const icg_scene *scene, const icg_r
     int count;
     in->materials = icg_scene_materials(scene, &count);
     for (int i = 0; i < count; i++)
-        in->has_glass |= in->materials[i].type == ICG_MAT_GLASS;
+        in->has_glass |= in->materials[i].type == ICG_MAT_GLASS || in->materials[i].type == ICG_MAT_ILLUM;
     in->lights = icg_scene_lights(scene, &in->light_count);
     in->cache = opt->cache;
     float lo[3], hi[3], extent = 0;
@@ -338,6 +338,22 @@ static void shade(const icg_integrator *in, icg_path *path, const float dir[3], 
 {
     const icg_material *m = &in->materials[hit->material];
     out[0] = out[1] = out[2] = 0;
+    if (m->type == ICG_MAT_ILLUM) {
+        /* Radiance's illum: its light comes through the direct calculation
+         * alone; a path past a diffuse bounce finds its front opaque and
+         * dark (its light was sampled there); a camera chain, or any ray at
+         * its back, finds its alternate material, or nothing and goes on */
+        if (!st->count_emitters && hit->front)
+            return;
+        if (m->alternate < 0) {
+            float beyond[3];
+            for (int k = 0; k < 3; k++)
+                beyond[k] = hit->pos[k] + in->offset * dir[k];
+            trace(in, path, beyond, dir, st, out, NULL);
+            return;
+        }
+        m = &in->materials[m->alternate];
+    }
     if (emitter_seen(m, dir, hit, st))
         memcpy(out, m->emission, 3 * sizeof(float));
     if (m->type == ICG_MAT_LIGHT || m->type == ICG_MAT_GLOW)

@@ -10,7 +10,7 @@
 
 static bool sampled_emitter(const icg_material *m)
 {
-    return m->type == ICG_MAT_LIGHT || (m->type == ICG_MAT_GLOW && m->glow_radius > 0);
+    return m->type == ICG_MAT_LIGHT || m->type == ICG_MAT_ILLUM || (m->type == ICG_MAT_GLOW && m->glow_radius > 0);
 }
 
 static const float *vertex(const icg_scene *s, uint32_t v) { return s->vertices + 3 * v; }

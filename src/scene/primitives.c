@@ -45,8 +45,8 @@ static icg_status check_color(const where *w, const double *c, const char *what,
     return ICG_OK;
 }
 
-static icg_status add_material(icg_scene *s, const where *w, int nstr, int nint, int nreal,
-                               const double *r, const icg_xform *xf, icg_error *err)
+static icg_status add_material(icg_scene *s, const where *w, int nstr, const char *const *strs, int nint,
+                               int nreal, const double *r, const icg_xform *xf, icg_error *err)
 {
     icg_material m;
     memset(&m, 0, sizeof m);
@@ -91,6 +91,26 @@ static icg_status add_material(icg_scene *s, const where *w, int nstr, int nint,
         for (int k = 0; k < 3; k++)
             m.spot_aim[k] = world[k] / len;
         m.spot_focus = len;
+    } else if (!strcmp(t, "illum")) {
+        /* Radiance's illum: a light source for the direct calculation, its
+         * alternate material (or nothing) for every other ray */
+        m.alternate = -1;
+        if (nstr == 1 && strcmp(strs[0], "void")) {
+            m.alternate = icg_scene_find_material(s, strs[0]);
+            if (m.alternate < 0)
+                return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "undefined alternate material '%s'",
+                                     WHERE_ARGS(w), strs[0]);
+            int at = s->materials[m.alternate].type;
+            if (at == ICG_MAT_ILLUM || at == ICG_MAT_LIGHT || at == ICG_MAT_GLOW)
+                return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "alternate material '%s' must not emit light",
+                                     WHERE_ARGS(w), strs[0]);
+        }
+        if ((st = check_counts(w, 0, nint, nreal, 3, err)) || (st = check_color(w, r, "radiance", err)))
+            return st;
+        if (nstr > 1)
+            return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "takes at most 1 string argument (the alternate material), got %d",
+                                 WHERE_ARGS(w), nstr);
+        m.type = ICG_MAT_ILLUM;
     } else if (!strcmp(t, "glass")) {
         if (nreal != 3 && nreal != 4)
             return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "needs 3 or 4 real arguments, got %d",
@@ -111,7 +131,7 @@ static icg_status add_material(icg_scene *s, const where *w, int nstr, int nint,
     }
     for (int i = 0; i < 3; i++) {
         m.color[i] = (float)r[i];
-        if (m.type == ICG_MAT_LIGHT || m.type == ICG_MAT_GLOW)
+        if (m.type == ICG_MAT_LIGHT || m.type == ICG_MAT_GLOW || m.type == ICG_MAT_ILLUM)
             m.emission[i] = m.color[i];
     }
     return icg_scene_add_material(s, &m, err);
@@ -280,13 +300,13 @@ static int is_one_of(const char *t, const char *const *list)
 }
 
 static const char *const material_types[] = {"plastic", "metal", "mirror", "glass", "light", "glow", "spotlight",
-                                             NULL};
+                                             "illum", NULL};
 static const char *const surface_types[] = {"polygon", "sphere", "bubble", "ring", "cylinder", "tube",
                                             "cone", "cup", "source", "mesh", NULL};
 /* Radiance types icgrid knows of but does not render: a clearer message than "unknown". */
 static const char *const unsupported_types[] = {
     "plastic2", "metal2", "trans", "trans2", "dielectric", "interface", "plasfunc", "metfunc",
-    "transfunc", "plasdata", "metdata", "transdata", "BRTDfunc", "BSDF", "aBSDF", "illum",
+    "transfunc", "plasdata", "metdata", "transdata", "BRTDfunc", "BSDF", "aBSDF",
     "prism1", "prism2", "mist", "antimatter", "texfunc", "texdata", "colorfunc", "brightfunc",
     "colordata", "colorpict", "brightdata", "colortext", "brighttext", "mixfunc", "mixdata",
     "mixpict", "mixtext", "instance", "alias", "ashik2", "WGMDfunc", NULL};
@@ -306,7 +326,7 @@ icg_status icg_primitive_add(icg_scene *s, const char *modifier, const char *typ
             return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "undefined modifier '%s'", WHERE_ARGS(&w), modifier);
         if (strlen(name) >= sizeof s->materials[0].name)
             return bad(err, &w, "material name longer than 63 characters");
-        return add_material(s, &w, nstr, nint, nreal, reals, xf, err);
+        return add_material(s, &w, nstr, strs, nint, nreal, reals, xf, err);
     }
     if (is_one_of(type, surface_types)) {
         if (!is_void && material < 0)

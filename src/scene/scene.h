@@ -15,7 +15,9 @@ typedef enum {
     ICG_MAT_MIRROR,  /* perfect specular reflection scaled by colour */
     ICG_MAT_GLASS,   /* thin pane: Fresnel reflection and straight transmission */
     ICG_MAT_LIGHT,   /* emits radiance `color` on the front side; sampled as a light */
-    ICG_MAT_GLOW     /* emits radiance `color`; a light source only within glow_radius */
+    ICG_MAT_GLOW,    /* emits radiance `color`; a light source only within glow_radius */
+    ICG_MAT_ILLUM    /* a secondary light source (mkillum's windows): sampled as a light of radiance
+                        `color`; otherwise its alternate material, or nothing when that is void */
 } icg_material_type;
 
 typedef struct {
@@ -29,6 +31,8 @@ typedef struct {
                             and seen beyond it, 0 never a source and seen by every ray (skies), < 0
                             never lights anything: seen only from the camera and through pure
                             specular chains from it */
+    int alternate;       /* illum: the material it is for every ray but the direct calculation's, or -1
+                            (void: transparent) */
     bool spot;           /* a light from a `spotlight`: it emits within a cone only */
     float spot_cos;      /* spotlight: cos of half its cone angle */
     float spot_aim[3];   /* spotlight: unit direction of its cone (transformed by the xform it was read under) */

@@ -5,7 +5,8 @@
 # three bounces), a sunlit exterior, the quadrics, and a sunlit room with a
 # mirror sphere, a gold sphere and a window pane (Radiance's visibility rules:
 # no fireflies, every pixel within 2 x rpict's brightest), and the three kinds
-# of glow (radius positive, zero, negative), and spotlights. Prints the table.
+# of glow (radius positive, zero, negative), spotlights, and a window with an
+# illum. Prints the table.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
@@ -25,6 +26,7 @@ cases=(
     "scenes/checks/sunroom.rad scenes/checks/sunroom.vf 1 256 256"
     "scenes/checks/glows.rad scenes/checks/glows.vf 1 256 256"
     "scenes/checks/spot.rad scenes/checks/spot.vf 1 256 256"
+    "scenes/checks/illum.rad scenes/checks/illum.vf 1 256 256"
 )
 for c in "${cases[@]}"; do
     read -r scene view ab ad spp <<<"$c"
