@@ -1,5 +1,6 @@
 /* brdf.c: see brdf.h; after Radiance's normal.c (the W-G-M-D lobe) and glass.c. */
 #include <math.h>
+#include <string.h>
 
 #include "brdf.h"
 #include "base/onb.h"
@@ -36,6 +37,69 @@ float icg_ward_sample(const float wo[3], const float n[3], float alpha2, float u
     if (ho <= 0 || cos_i <= 0 || cos_o <= 0)
         return 0;
     return 2 * cos_i / (cos_i + cos_o);
+}
+
+void icg_lobe_setup(icg_lobe *l, const float n[3], const float *orient, float au, float av)
+{
+    memcpy(l->n, n, sizeof l->n);
+    l->au2 = au * au, l->av2 = av * av;
+    l->aniso = orient && l->au2 != l->av2;
+    if (!l->aniso) {
+        l->au2 = l->av2 = orient ? 0.5f * (l->au2 + l->av2) : l->au2;
+        return;
+    }
+    /* v = n x orient, u = v x n: u is the orientation made perpendicular to n */
+    float v[3] = {n[1] * orient[2] - n[2] * orient[1], n[2] * orient[0] - n[0] * orient[2],
+                  n[0] * orient[1] - n[1] * orient[0]};
+    float len = sqrtf(dot3(v, v));
+    if (!(len > 1e-6f)) { /* orientation along the normal: Radiance punts to an isotropic lobe */
+        l->aniso = false;
+        l->au2 = l->av2 = 0.5f * (l->au2 + l->av2);
+        return;
+    }
+    for (int k = 0; k < 3; k++)
+        l->v[k] = v[k] / len;
+    l->u[0] = l->v[1] * n[2] - l->v[2] * n[1];
+    l->u[1] = l->v[2] * n[0] - l->v[0] * n[2];
+    l->u[2] = l->v[0] * n[1] - l->v[1] * n[0];
+}
+
+float icg_lobe_value(const icg_lobe *l, const float wo[3], const float wi[3])
+{
+    if (!l->aniso)
+        return icg_ward(wo, wi, l->n, l->au2);
+    if (dot3(wi, l->n) <= 0 || dot3(wo, l->n) <= 0)
+        return 0;
+    float h[3] = {wi[0] + wo[0], wi[1] + wo[1], wi[2] + wo[2]};
+    float hn2 = dot3(h, l->n), hu = dot3(h, l->u), hv = dot3(h, l->v);
+    if (hn2 <= 0)
+        return 0;
+    hn2 *= hn2;
+    float e = (hu * hu / l->au2 + hv * hv / l->av2) / hn2;
+    return expf(-e) * dot3(h, h) / (PI_F * hn2 * hn2 * sqrtf(l->au2 * l->av2));
+}
+
+float icg_lobe_sample(const icg_lobe *l, const float wo[3], float u1, float u2, float wi[3])
+{
+    if (!l->aniso)
+        return icg_ward_sample(wo, l->n, l->au2, u1, u2, wi);
+    float phi = 2 * PI_F * u2, au = sqrtf(l->au2), av = sqrtf(l->av2);
+    float cu = cosf(phi) * au, sv = sinf(phi) * av, r = 1 / sqrtf(cu * cu + sv * sv);
+    cu *= r, sv *= r;
+    /* the half vector's slope: tan^2 = -ln u1 / (cu^2 / au2 + sv^2 / av2) */
+    float tan_h = sqrtf(-logf(fmaxf(u1, 1e-7f)) / (cu * cu / l->au2 + sv * sv / l->av2)), h[3];
+    for (int k = 0; k < 3; k++)
+        h[k] = l->n[k] + tan_h * (cu * l->u[k] + sv * l->v[k]);
+    float hl = sqrtf(dot3(h, h));
+    for (int k = 0; k < 3; k++)
+        h[k] /= hl;
+    float ho = dot3(h, wo);
+    for (int k = 0; k < 3; k++)
+        wi[k] = 2 * ho * h[k] - wo[k];
+    float cos_i = dot3(wi, l->n), cos_o = dot3(wo, l->n);
+    if (ho <= 0 || cos_i <= 0 || cos_o <= 0)
+        return 0;
+    return 2 * cos_i / (cos_i + cos_o); /* the same W-G-M-D weight */
 }
 
 float icg_fresnel_estimate(float cos_i)

@@ -20,6 +20,30 @@ float icg_ward(const float wo[3], const float wi[3], const float n[3], float alp
  * (at most 1). */
 float icg_ward_sample(const float wo[3], const float n[3], float alpha2, float u1, float u2, float wi[3]);
 
+/* A rough lobe at a point: isotropic (Radiance's plastic, metal) or
+ * anisotropic (plastic2, metal2: roughness au along u, av along v, the
+ * frame made from the normal and the material's orientation vector as
+ * Radiance's aniso.c makes it). */
+typedef struct {
+    float n[3], u[3], v[3];
+    float au2, av2;      /* roughness^2 along u and v */
+    bool aniso;
+} icg_lobe;
+
+/* Sets up the lobe about unit normal n. orient: the material's orientation
+ * vector (NULL: isotropic, au = av); where it is parallel to n the lobe is
+ * isotropic with the rms of au and av, as in Radiance. */
+void icg_lobe_setup(icg_lobe *l, const float n[3], const float *orient, float au, float av);
+
+/* The lobe per steradian at (wo, wi); for anisotropic lobes Radiance 5+'s
+ * exp(-((u.h)^2/au2 + (v.h)^2/av2) / (n.h)^2) (h.h) / (pi (n.h)^4 sqrt(au2 av2)),
+ * which is icg_ward when au = av. */
+float icg_lobe_value(const icg_lobe *l, const float wo[3], const float wi[3]);
+
+/* One direction of the lobe and its weight, as icg_ward_sample (the half
+ * vector's azimuth and slope drawn as in Radiance's agaussamp). */
+float icg_lobe_sample(const icg_lobe *l, const float wo[3], float u1, float u2, float wi[3]);
+
 /* Radiance's estimate of the Fresnel reflectance of a smooth surface at
  * incidence cos_i (normal.c's FRESNE): exp(-5.85 cos_i) - 0.00288, never
  * below 0. It raises the specular part seen at grazing angles and takes

@@ -216,7 +216,7 @@ static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_d
         return;
     pc->share = cos_i * ls.solid_angle * src->inv_pieces * spot;
     if (sf->glossy)
-        pc->spec = sf->rspec * icg_ward(sf->wo, ls.dir, sf->ns, sf->alpha2) * pc->share;
+        pc->spec = sf->rspec * icg_lobe_value(sf->lobe, sf->wo, ls.dir) * pc->share;
     if (sf->fresnel_diffuse) /* only the diffuse part uses the share from here on */
         pc->share *= 1 - icg_fresnel_estimate(cos_i);
 }
@@ -418,7 +418,7 @@ static double probe(const icg_integrator *in, int light, const float above[3], c
             double s = cos_i * ls.solid_angle / (side * side);
             share += s;
             if (sf->glossy)
-                *lobe += sf->rspec * icg_ward(sf->wo, ls.dir, sf->ns, sf->alpha2) * s;
+                *lobe += sf->rspec * icg_lobe_value(sf->lobe, sf->wo, ls.dir) * s;
         }
     return share;
 }

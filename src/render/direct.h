@@ -7,6 +7,7 @@
 #ifndef ICG_DIRECT_H
 #define ICG_DIRECT_H
 
+#include "brdf.h"
 #include "integrator.h"
 
 /* What direct lighting needs of a plastic or metal surface. */
@@ -14,7 +15,8 @@ typedef struct {
     const float *ns, *ng, *wo;    /* shading normal, geometric normal, towards the viewer (unit) */
     const float *diffuse;         /* diffuse reflectance, RGB */
     const float *spec_color;      /* colour of the specular lobe */
-    float rspec, alpha2;          /* specular reflectance, Ward roughness^2 */
+    float rspec;                  /* specular reflectance */
+    const icg_lobe *lobe;         /* the rough lobe (glossy only) */
     bool glossy;                  /* a rough lobe that light samples must evaluate */
     bool fresnel_diffuse;         /* smooth and specular (Radiance's SP_PURE with rspec >= FRESTHRESH):
                                      the diffuse part of each light sample loses what Fresnel

@@ -228,9 +228,9 @@ static void lobe_numbers(icg_path *path, const ray_state *st, int i, int g, int 
  * with weight 1 and the sum is over those taken, as if the albedo were 1
  * (brighter than the weighted rule by up to 10% for roughness 0.2 seen at
  * 60 degrees). */
-static void shade_glossy(const icg_integrator *in, icg_path *path, const float ng[3], const float ns[3],
-                         const float wo[3], const float above[3], const float spec_color[3], float rspec,
-                         float alpha2, const ray_state *st, float out[3])
+static void shade_glossy(const icg_integrator *in, icg_path *path, const float ng[3], const float wo[3],
+                         const float above[3], const float spec_color[3], float rspec, const icg_lobe *lobe,
+                         const ray_state *st, float out[3])
 {
     int g = lobe_side(rspec, st->fine), n = g * g;
     ray_state child = specular_child(st, rspec / (float)n, false);
@@ -247,7 +247,7 @@ static void shade_glossy(const icg_integrator *in, icg_path *path, const float n
             lobe_numbers(path, st, i, g, trial, &u1, &u2);
             if (ss < 1) /* a narrower lobe, Radiance's -ss below 1 */
                 u1 = 1 - ss * u1;
-            float w = icg_ward_sample(wo, ns, alpha2, u1, u2, wi);
+            float w = icg_lobe_sample(lobe, wo, u1, u2, wi);
             if (!(w > 0) || dot3(wi, ng) <= 0)
                 continue;
             float tmp[3];
@@ -288,10 +288,13 @@ static void shade_normal(const icg_integrator *in, icg_path *path, const float d
     }
     for (int k = 0; k < 3; k++)
         diffuse[k] = m->color[k] * (1 - rspec);
-    float alpha2 = m->roughness * m->roughness;
     bool glossy = !pure && rspec > 1e-6f;
+    icg_lobe lobe;
+    if (glossy)
+        icg_lobe_setup(&lobe, ns, m->aniso ? m->orient : NULL, m->roughness,
+                       m->aniso ? m->roughness_v : m->roughness);
     if (in->light_count > 0) {
-        icg_surface sf = {ns, ng, wo, diffuse, spec_color, rspec, alpha2, glossy, fresnel};
+        icg_surface sf = {ns, ng, wo, diffuse, spec_color, rspec, glossy ? &lobe : NULL, glossy, fresnel};
         icg_direct_query q = {st->fine, path->pattern, st->weight};
         icg_direct_light(in, path, above, &sf, &q, out);
     }
@@ -299,7 +302,7 @@ static void shade_normal(const icg_integrator *in, icg_path *path, const float d
         shade_indirect(in, path, hit, ng, ns, above, diffuse, st, out);
     if (rspec > 1e-6f && st->spec_depth < in->opt->max_reflections) {
         if (glossy) {
-            shade_glossy(in, path, ng, ns, wo, above, spec_color, rspec, alpha2, st, out);
+            shade_glossy(in, path, ng, wo, above, spec_color, rspec, &lobe, st, out);
         } else {
             ray_state child = specular_child(st, rspec, st->count_emitters);
             float wi[3], tmp[3];

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/number.h"
 #include "base/path.h"
 #include "scene_internal.h"
 
@@ -65,6 +66,40 @@ static icg_status add_material(icg_scene *s, const where *w, int nstr, const cha
         m.type = t[0] == 'p' ? ICG_MAT_PLASTIC : ICG_MAT_METAL;
         m.specularity = (float)r[3];
         m.roughness = (float)r[4];
+    } else if (!strcmp(t, "plastic2") || !strcmp(t, "metal2")) {
+        /* Radiance's anisotropic lobes: 4 strings, the orientation vector's
+         * three expressions and a function file, then r g b spec urough vrough */
+        if (nstr != 4)
+            return icg_error_set(err, ICG_ERR_INPUT,
+                                 WHERE_FMT "needs 4 string arguments (ux uy uz funcfile), got %d%s", WHERE_ARGS(w),
+                                 nstr, nstr > 4 ? " (transforms of the function file are not supported)" : "");
+        float o[3];
+        for (int k = 0; k < 3; k++) {
+            double d;
+            if (!icg_parse_double(strs[k], &d))
+                return icg_error_set(err, ICG_ERR_INPUT,
+                                     WHERE_FMT "orientation '%s' is an expression; icgrid takes numbers only until it "
+                                               "has Radiance's function language",
+                                     WHERE_ARGS(w), strs[k]);
+            o[k] = (float)d;
+        }
+        if ((st = check_counts(w, 0, nint, nreal, 6, err)) || (st = check_color(w, r, "reflectance", err)))
+            return st;
+        if (r[3] < 0 || r[3] > 1)
+            return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "specularity must be in [0, 1], got %g",
+                                 WHERE_ARGS(w), r[3]);
+        if (!(r[4] > 1e-6 && r[5] > 1e-6))
+            return icg_error_set(err, ICG_ERR_INPUT,
+                                 WHERE_FMT "roughness must be above 0 in both directions, got %g and %g",
+                                 WHERE_ARGS(w), r[4], r[5]);
+        icg_xform_vector(xf, o, m.orient);
+        if (!(m.orient[0] * m.orient[0] + m.orient[1] * m.orient[1] + m.orient[2] * m.orient[2] > 0))
+            return bad(err, w, "the orientation vector must not be zero");
+        m.type = !strcmp(t, "plastic2") ? ICG_MAT_PLASTIC : ICG_MAT_METAL;
+        m.aniso = true;
+        m.specularity = (float)r[3];
+        m.roughness = (float)r[4];
+        m.roughness_v = (float)r[5];
     } else if (!strcmp(t, "mirror") || !strcmp(t, "light")) {
         if (!strcmp(t, "mirror") && nstr == 1)
             return bad(err, w, "mirrors with an alternate material are not supported");
@@ -108,7 +143,8 @@ static icg_status add_material(icg_scene *s, const where *w, int nstr, const cha
         if ((st = check_counts(w, 0, nint, nreal, 3, err)) || (st = check_color(w, r, "radiance", err)))
             return st;
         if (nstr > 1)
-            return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "takes at most 1 string argument (the alternate material), got %d",
+            return icg_error_set(err, ICG_ERR_INPUT,
+                                 WHERE_FMT "takes at most 1 string argument (the alternate material), got %d",
                                  WHERE_ARGS(w), nstr);
         m.type = ICG_MAT_ILLUM;
     } else if (!strcmp(t, "glass")) {
@@ -299,13 +335,13 @@ static int is_one_of(const char *t, const char *const *list)
     return 0;
 }
 
-static const char *const material_types[] = {"plastic", "metal", "mirror", "glass", "light", "glow", "spotlight",
-                                             "illum", NULL};
+static const char *const material_types[] = {"plastic", "metal", "plastic2", "metal2", "mirror", "glass", "light",
+                                             "glow", "spotlight", "illum", NULL};
 static const char *const surface_types[] = {"polygon", "sphere", "bubble", "ring", "cylinder", "tube",
                                             "cone", "cup", "source", "mesh", NULL};
 /* Radiance types icgrid knows of but does not render: a clearer message than "unknown". */
 static const char *const unsupported_types[] = {
-    "plastic2", "metal2", "trans", "trans2", "dielectric", "interface", "plasfunc", "metfunc",
+    "trans", "trans2", "dielectric", "interface", "plasfunc", "metfunc",
     "transfunc", "plasdata", "metdata", "transdata", "BRTDfunc", "BSDF", "aBSDF",
     "prism1", "prism2", "mist", "antimatter", "texfunc", "texdata", "colorfunc", "brightfunc",
     "colordata", "colorpict", "brightdata", "colortext", "brighttext", "mixfunc", "mixdata",

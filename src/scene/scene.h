@@ -25,7 +25,11 @@ typedef struct {
     char name[64];
     float color[3];      /* reflectance, transmissivity (glass) or radiance (light, glow), W/sr/m^2 */
     float specularity;   /* plastic, metal: fraction reflected specularly */
-    float roughness;     /* plastic, metal: Ward alpha (rms slope); 0 is a perfect mirror lobe */
+    float roughness;     /* plastic, metal: Ward alpha (rms slope); 0 is a perfect mirror lobe;
+                            plastic2, metal2: along the orientation vector */
+    bool aniso;          /* plastic2, metal2: an anisotropic lobe */
+    float roughness_v;   /* plastic2, metal2: the roughness across the orientation vector */
+    float orient[3];     /* plastic2, metal2: the orientation vector (turned by the xform it was read under) */
     float ior;           /* glass: refractive index (1.52 unless given) */
     float glow_radius;   /* glow (Radiance's maxrad): > 0 a light source for points within this distance
                             and seen beyond it, 0 never a source and seen by every ray (skies), < 0

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Rough reflection against Radiance 6.0's rpict, band by band: a sphere of
-# metal or plastic seen from far away (tests/tools/bands: centre, middle and
+# metal or plastic (isotropic, and plastic2/metal2) seen from far away (tests/tools/bands: centre, middle and
 # rim of the sphere), -ab 0, in a uniform glow (the lobe sampled, at rpict's
 # -ss 1 and at -ss 4) and lit by a small lamp (the lobe evaluated for light
 # samples). Each band's mean luminance within 2% of rpict's. Prints the table.
@@ -25,6 +25,8 @@ materials=(
     "plastic 0 0 5 .5 .5 .5 .2 .15"
     "plastic 0 0 5 .3 .3 .3 .5 .05"
     "metal 0 0 5 .8 .8 .8 .9 0"
+    "metal2 4 0 0 1 . 0 6 .8 .6 .3 .9 .05 .2"
+    "plastic2 4 1 0 0.5 . 0 6 .4 .5 .6 .3 .25 .08"
 )
 failed=0
 for env in "${environments[@]}"; do
@@ -34,7 +36,7 @@ for env in "${environments[@]}"; do
         for mat in "${materials[@]}"; do
             scene=$out/scene.rad
             tr '|' '\n' <<<"${env#*:}" >"$scene"
-            echo "void $mat" | sed 's/^void \([a-z]*\)/void \1 ball_mat/' >>"$scene"
+            echo "void $mat" | sed 's/^void \([a-z0-9]*\)/void \1 ball_mat/' >>"$scene"
             echo "ball_mat sphere ball 0 0 4 0 0 0 1" >>"$scene"
             oconv "$scene" >"$out/scene.oct"
             # shellcheck disable=SC2086 # the view is a list of options
