@@ -168,7 +168,7 @@ read_run() {
                 amb_args+=("$@")
                 run_amb[$1]=$2
                 ;;
-            -lr | -ss | -pa | -vtv | -vp | -vd | -vu | -vh | -vv | -vs | -vl) # same meaning in rpict; references too
+            -lr | -ss | -st | -pa | -vtv | -vp | -vd | -vu | -vh | -vv | -vs | -vl) # same meaning in rpict; references too
                 rad_args+=("$@") keep_args+=("$@") ;;
             -ds | -dj | -dt | -dc | -pj) rad_args+=("$@") ;; # rpict's meaning; the references set their own
             *) ignored+=("$@") ;;                            # icgrid's own options
@@ -277,7 +277,7 @@ radiance_references() {
     read -ra view < <(sed -n "$((10#${refs[0]} + 1))p" "$out/radiance_shared/views.txt")
     local -a rad_keep=()
     option() {
-        if [[ $1 == -lr || $1 == -ss || $1 == -pa || $1 == -v* ]]; then rad_keep+=("$@"); fi
+        if [[ $1 == -lr || $1 == -ss || $1 == -st || $1 == -pa || $1 == -v* ]]; then rad_keep+=("$@"); fi
     }
     for_options "${rad_args[@]}"
     merge_options "${view[@]}" -x "$width" -y "$height" "${rpict_fixed[@]}" "${keep_args[@]}" "${ref_ambient[@]}" \

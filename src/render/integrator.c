@@ -298,12 +298,18 @@ static void shade_normal(const icg_integrator *in, icg_path *path, const float d
         icg_direct_query q = {st->fine, path->pattern, st->weight};
         icg_direct_light(in, path, above, &sf, &q, out);
     }
+    /* Radiance's -st: a faint rough lobe is not sampled; its reflection is
+     * taken with the diffuse part's indirect light (normal.c, SP_RBLT) */
+    bool sampled = glossy && rspec > in->opt->spec_threshold;
+    float ambient[3];
+    for (int k = 0; k < 3; k++)
+        ambient[k] = diffuse[k] + (glossy && !sampled ? rspec * spec_color[k] : 0);
     if (icg_luminance_f(diffuse) > 0)
-        shade_indirect(in, path, hit, ng, ns, above, diffuse, st, out);
+        shade_indirect(in, path, hit, ng, ns, above, ambient, st, out);
     if (rspec > 1e-6f && st->spec_depth < in->opt->max_reflections) {
-        if (glossy) {
+        if (sampled) {
             shade_glossy(in, path, ng, wo, above, spec_color, rspec, &lobe, st, out);
-        } else {
+        } else if (!glossy) { /* a faint rough lobe was taken with the indirect light above */
             ray_state child = specular_child(st, rspec, st->count_emitters);
             float wi[3], tmp[3];
             reflect(dir, ns, wi);

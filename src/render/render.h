@@ -62,6 +62,8 @@ typedef struct {
     int ambient_bounces;        /* -ab: diffuse bounces computed, exactly */
     float ambient_value[3];     /* -av: added where the bounces run out */
     int max_reflections;        /* -lr: specular events along a path */
+    float spec_threshold;       /* -st: a rough lobe of specularity at most this is not sampled: its
+                                   reflection is taken with the diffuse part's indirect light */
     float spec_jitter;          /* -ss: Radiance's specular sampling of rough lobes: above 1.5 the
                                    samples are weighted (W-G-M-D), otherwise Radiance's one-sample
                                    rule (weight 1, redrawn below the horizon); below 1 the lobe's

@@ -50,6 +50,7 @@ static const option_info options[] = {
     {"--cache-out", NULL, 1, "FILE.icc", "write the cache (base and new records) at the end", 0},
     {"-av", "--ambient-value", 3, "R G B", "radiance added where the bounces run out (Radiance -av, default 0)", 0},
     {"-lr", "--max-reflections", 1, "N", "specular events along a path (Radiance -lr, default 8)", 0},
+    {"-st", "--specular-threshold", 1, "F", "rough lobes of specularity at most F are not sampled: their reflection joins the diffuse part's indirect light (Radiance -st, default 0.15; 0 samples every lobe)", 0},
     {"-ss", "--specular-sampling", 1, "F", "rough lobes: above 1.5 weighted samples, else Radiance's one-sample rule (weight 1, redrawn below the horizon); below 1 the spread scaled by F (Radiance -ss, default 1)", 0},
     {"--spp", "--samples", 1, "N", "jittered samples per pixel (stratified when a square; default 1)", 0},
     {"-pj", "--pixel-jitter", 1, "F", "how far samples spread from the pixel's centre: 1 over the whole pixel, 0 all at the centre (rpict -pj; default 1, one sample at the centre)", 0},
@@ -199,6 +200,10 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
         if (!icg_parse_long(v, 0, 1000, &iv))
             return bad_value(err, n, v, "a reflection count from 0 to 1000");
         a->render.max_reflections = (int)iv;
+    } else if (!strcmp(n, "-st")) {
+        if (!icg_parse_double(v, &dv) || dv < 0 || dv > 1)
+            return bad_value(err, n, v, "a fraction from 0 to 1");
+        a->render.spec_threshold = (float)dv;
     } else if (!strcmp(n, "-ss")) {
         if (!icg_parse_double(v, &dv) || dv < 0 || dv > 1000)
             return bad_value(err, n, v, "a number from 0 to 1000");

@@ -44,6 +44,7 @@ void icg_render_options_default(icg_render_options *opt)
     opt->ambient_bounces = 0;
     opt->max_reflections = 8;
     opt->spec_jitter = 1.0f;
+    opt->spec_threshold = 0.15f;
     opt->samples_per_pixel = 1;
     opt->pixel_jitter = 1.0f;
     opt->coarse_shadows = true;

@@ -48,4 +48,7 @@ expect_error "specular sampling that is no number" \
 expect_error "negative specular sampling" \
     "-ss: '-1' is not a number from 0 to 1000" -ss -1 -vf "$vf" scenes/cornell/cornell.rad
 
+expect_error "specular threshold above 1" \
+    "-st: '2' is not a fraction from 0 to 1" -st 2 -vf "$vf" scenes/cornell/cornell.rad
+
 [[ $fail -eq 0 ]]

@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Rough reflection against Radiance 6.0's rpict, band by band: a sphere of
-# metal or plastic (isotropic, and plastic2/metal2) seen from far away (tests/tools/bands: centre, middle and
-# rim of the sphere), -ab 0, in a uniform glow (the lobe sampled, at rpict's
-# -ss 1 and at -ss 4) and lit by a small lamp (the lobe evaluated for light
-# samples). Each band's mean luminance within 2% of rpict's. Prints the table.
+# metal or plastic (isotropic, and plastic2/metal2) seen from far away
+# (tests/tools/bands: centre, middle and rim of the sphere), -ab 0, in a
+# uniform glow (the lobe sampled, at rpict's -ss 1 and at -ss 4) and lit by
+# a small lamp (the lobe evaluated for light samples). A lobe of specularity
+# at most -st (0.15) is not sampled, so in the glow at -ab 0 it is black in
+# both, and at -ab 1 it joins the diffuse part's indirect light. Each band's
+# mean luminance within 2% of rpict's. Prints the table.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 : "${ICGRID:?set ICGRID to bin/icgrid}" "${TOOLS:?set TOOLS to the folder of bands}"
@@ -27,6 +30,7 @@ materials=(
     "metal 0 0 5 .8 .8 .8 .9 0"
     "metal2 4 0 0 1 . 0 6 .8 .6 .3 .9 .05 .2"
     "plastic2 4 1 0 0.5 . 0 6 .4 .5 .6 .3 .25 .08"
+    "plastic 0 0 5 .5 .5 .5 .05 .1"
 )
 failed=0
 for env in "${environments[@]}"; do
@@ -58,5 +62,32 @@ for env in "${environments[@]}"; do
             echo "gloss: $name -ss $ss $mat: icgrid / rpict centre, middle, rim$line"
         done
     done
+done
+# Faint rough lobes (specularity at most -st, 0.15): not sampled but taken
+# with the diffuse part's indirect light, as Radiance does; -ab 1 in the
+# glow, where every bounce sees the same radiance.
+for mat in "plastic 0 0 5 .5 .5 .5 .05 .1" "metal 0 0 5 .6 .5 .4 .12 .15"; do
+    scene=$out/scene.rad
+    tr '|' '\n' <<<"${environments[0]#*:}" >"$scene"
+    echo "void $mat" | sed 's/^void \([a-z0-9]*\)/void \1 ball_mat/' >>"$scene"
+    echo "ball_mat sphere ball 0 0 4 0 0 0 1" >>"$scene"
+    oconv "$scene" >"$out/scene.oct"
+    # shellcheck disable=SC2086
+    rpict $view -x $((4 * size)) -y $((4 * size)) -ab 1 -aa 0 -ad 64 -as 0 -ps 1 -pj 0 -lw 0 "$out/scene.oct" \
+        >"$out/rpict.hdr" 2>"$out/rpict.log"
+    # shellcheck disable=SC2086
+    "$ICGRID" render $view -x $((4 * size)) -y $((4 * size)) -ab 1 -aa 0 -q -o "$out/icgrid.exr" "$scene"
+    read -r _ ic _ im _ ir < <("$TOOLS/bands" "$out/icgrid.exr")
+    read -r _ rc _ rm _ rr < <("$TOOLS/bands" "$out/rpict.hdr")
+    line=$(awk -v a="$ic $im $ir" -v b="$rc $rm $rr" 'BEGIN {
+        split(a, x); split(b, y); bad = 0; s = ""
+        for (i = 1; i <= 3; i++) {
+            r = x[i] / y[i]
+            s = s sprintf(" %.3f", r)
+            if (r < 0.98 || r > 1.02) bad = 1
+        }
+        print s, (bad ? "FAIL" : "ok") }')
+    [[ $line == *FAIL ]] && failed=1
+    echo "gloss: glow -ab 1 (below -st) $mat: icgrid / rpict centre, middle, rim$line"
 done
 exit $failed
