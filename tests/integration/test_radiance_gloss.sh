@@ -33,33 +33,42 @@ materials=(
     "plastic 0 0 5 .5 .5 .5 .05 .1"
 )
 failed=0
+
+# one_sphere LABEL ENV MATERIAL "RPICT OPTIONS" "ICGRID OPTIONS": renders the
+# sphere of MATERIAL in ENV with both at 8 x the size (the same pixel
+# centres: a small highlight falls alike) and prints the ratios by band
+one_sphere() {
+    local label=$1 env=$2 mat=$3 rad_opts=$4 icg_opts=$5 scene=$out/scene.rad
+    tr '|' '\n' <<<"$env" >"$scene"
+    echo "void $mat" | sed 's/^void \([a-z0-9]*\)/void \1 ball_mat/' >>"$scene"
+    echo "ball_mat sphere ball 0 0 4 0 0 0 1" >>"$scene"
+    oconv "$scene" >"$out/scene.oct"
+    # shellcheck disable=SC2086 # the view and the options are lists of words
+    rpict $view -x $((8 * size)) -y $((8 * size)) -ps 1 -pj 0 -lw 0 $rad_opts "$out/scene.oct" \
+        >"$out/rpict.hdr" 2>"$out/rpict.log"
+    # shellcheck disable=SC2086
+    "$ICGRID" render $view -x $((8 * size)) -y $((8 * size)) $icg_opts -q -o "$out/icgrid.exr" "$scene"
+    local ic im ir rc rm rr line
+    read -r _ ic _ im _ ir < <("$TOOLS/bands" "$out/icgrid.exr")
+    read -r _ rc _ rm _ rr < <("$TOOLS/bands" "$out/rpict.hdr")
+    line=$(awk -v a="$ic $im $ir" -v b="$rc $rm $rr" 'BEGIN {
+        split(a, x); split(b, y); bad = 0; s = ""
+        for (i = 1; i <= 3; i++) {
+            r = y[i] > 0 ? x[i] / y[i] : (x[i] > 0 ? 99 : 1)
+            s = s sprintf(" %.3f", r)
+            if (r < 0.98 || r > 1.02) bad = 1
+        }
+        print s, (bad ? "FAIL" : "ok") }')
+    [[ $line == *FAIL ]] && failed=1
+    echo "gloss: $label $mat: icgrid / rpict centre, middle, rim$line"
+}
+
 for env in "${environments[@]}"; do
     name=${env%%:*}
     for ss in 1 4; do
         [[ $name == lamp && $ss == 4 ]] && continue # no lobe samples to weigh under a lamp alone
         for mat in "${materials[@]}"; do
-            scene=$out/scene.rad
-            tr '|' '\n' <<<"${env#*:}" >"$scene"
-            echo "void $mat" | sed 's/^void \([a-z0-9]*\)/void \1 ball_mat/' >>"$scene"
-            echo "ball_mat sphere ball 0 0 4 0 0 0 1" >>"$scene"
-            oconv "$scene" >"$out/scene.oct"
-            # shellcheck disable=SC2086 # the view is a list of options
-            rpict $view -x $((8 * size)) -y $((8 * size)) -ab 0 -ps 1 -pj 0 -lw 0 -dj 1 -ds 0.01 -ss $ss "$out/scene.oct" \
-                >"$out/rpict.hdr" 2>"$out/rpict.log"
-            # shellcheck disable=SC2086
-            "$ICGRID" render $view -x $((8 * size)) -y $((8 * size)) -ab 0 -ss $ss -q -o "$out/icgrid.exr" "$scene"
-            read -r _ ic _ im _ ir < <("$TOOLS/bands" "$out/icgrid.exr")
-            read -r _ rc _ rm _ rr < <("$TOOLS/bands" "$out/rpict.hdr")
-            line=$(awk -v a="$ic $im $ir" -v b="$rc $rm $rr" 'BEGIN {
-                split(a, x); split(b, y); bad = 0; s = ""
-                for (i = 1; i <= 3; i++) {
-                    r = y[i] > 0 ? x[i] / y[i] : (x[i] > 0 ? 99 : 1)
-                    s = s sprintf(" %.3f", r)
-                    if (r < 0.98 || r > 1.02) bad = 1
-                }
-                print s, (bad ? "FAIL" : "ok") }')
-            [[ $line == *FAIL ]] && failed=1
-            echo "gloss: $name -ss $ss $mat: icgrid / rpict centre, middle, rim$line"
+            one_sphere "$name -ss $ss" "${env#*:}" "$mat" "-ab 0 -dj 1 -ds 0.01 -ss $ss" "-ab 0 -ss $ss"
         done
     done
 done
@@ -67,27 +76,6 @@ done
 # with the diffuse part's indirect light, as Radiance does; -ab 1 in the
 # glow, where every bounce sees the same radiance.
 for mat in "plastic 0 0 5 .5 .5 .5 .05 .1" "metal 0 0 5 .6 .5 .4 .12 .15"; do
-    scene=$out/scene.rad
-    tr '|' '\n' <<<"${environments[0]#*:}" >"$scene"
-    echo "void $mat" | sed 's/^void \([a-z0-9]*\)/void \1 ball_mat/' >>"$scene"
-    echo "ball_mat sphere ball 0 0 4 0 0 0 1" >>"$scene"
-    oconv "$scene" >"$out/scene.oct"
-    # shellcheck disable=SC2086
-    rpict $view -x $((4 * size)) -y $((4 * size)) -ab 1 -aa 0 -ad 64 -as 0 -ps 1 -pj 0 -lw 0 "$out/scene.oct" \
-        >"$out/rpict.hdr" 2>"$out/rpict.log"
-    # shellcheck disable=SC2086
-    "$ICGRID" render $view -x $((4 * size)) -y $((4 * size)) -ab 1 -aa 0 -q -o "$out/icgrid.exr" "$scene"
-    read -r _ ic _ im _ ir < <("$TOOLS/bands" "$out/icgrid.exr")
-    read -r _ rc _ rm _ rr < <("$TOOLS/bands" "$out/rpict.hdr")
-    line=$(awk -v a="$ic $im $ir" -v b="$rc $rm $rr" 'BEGIN {
-        split(a, x); split(b, y); bad = 0; s = ""
-        for (i = 1; i <= 3; i++) {
-            r = x[i] / y[i]
-            s = s sprintf(" %.3f", r)
-            if (r < 0.98 || r > 1.02) bad = 1
-        }
-        print s, (bad ? "FAIL" : "ok") }')
-    [[ $line == *FAIL ]] && failed=1
-    echo "gloss: glow -ab 1 (below -st) $mat: icgrid / rpict centre, middle, rim$line"
+    one_sphere "glow -ab 1 (below -st)" "${environments[0]#*:}" "$mat" "-ab 1 -aa 0 -ad 64 -as 0" "-ab 1 -aa 0"
 done
 exit $failed
