@@ -10,6 +10,10 @@ echo "== Radiance 6.0 comparison (rpict -aa 0 -lw 0 vs icgrid -aa 0), 64x64 =="
 ICGRID=${ICGRID:-$PWD/bin/icgrid} TOOLS=${TOOLS:-$PWD/$BUILD/tools} RADIANCE_SIZE=64 \
     tests/integration/test_radiance.sh
 echo
+echo "== materials against rpict, by angle band over spheres, at 8 x 128 pixels =="
+ICGRID=${ICGRID:-$PWD/bin/icgrid} TOOLS=${TOOLS:-$PWD/$BUILD/tools} GLOSS_SIZE=128 \
+    tests/integration/test_radiance_gloss.sh
+echo
 echo "== bench/icache_micro: the cache with 10^6 records =="
 "$BUILD/bench/icache_micro"
 echo

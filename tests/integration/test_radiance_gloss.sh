@@ -6,7 +6,8 @@
 # a small lamp (the lobe evaluated for light samples). A lobe of specularity
 # at most -st (0.15) is not sampled, so in the glow at -ab 0 it is black in
 # both, and at -ab 1 it joins the diffuse part's indirect light. Each band's
-# mean luminance within 2% of rpict's. Prints the table.
+# mean luminance within 2% of rpict's. Prints the table. GLOSS_SIZE sets the
+# size (both render at 8 x it).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 : "${ICGRID:?set ICGRID to bin/icgrid}" "${TOOLS:?set TOOLS to the folder of bands}"
@@ -14,7 +15,7 @@ cd "$(dirname "$0")/../.."
 . tests/radiance/env.sh
 radiance_env
 
-size=48
+size=${GLOSS_SIZE:-48} # make bench: 128
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 view="-vtv -vp 0 -100 0 -vd 0 1 0 -vu 0 0 1 -vh 1.2732 -vv 1.2732" # the unit sphere fills 0.9 of the width
