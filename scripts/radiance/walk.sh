@@ -168,24 +168,24 @@ render_frame() {
     ((QUIET)) || echo "frame $k of $NFRAMES: $(<"$out/times/frame_$kk.txt") s"
 }
 
-todo=()
+missing=()
 for ((k = 0; k < nframes; k++)); do
-    [[ -s $out/frames/frame_$(printf '%04d' "$k").hdr ]] || todo+=("$k")
+    [[ -s $out/frames/frame_$(printf '%04d' "$k").hdr ]] || missing+=("$k")
 done
 AMB_OPT=""
 [[ $mode == independent ]] || AMB_OPT="-af $out/ambient.amb"
 QUIET=$quiet NFRAMES=$nframes
 export out RPICT_OPTS AMB_OPT QUIET NFRAMES
-((quiet)) || echo "walk.sh: $mode, ${#todo[@]} of $nframes frames to render ($((nframes - ${#todo[@]})) already done)," \
+((quiet)) || echo "walk.sh: $mode, ${#missing[@]} of $nframes frames to render ($((nframes - ${#missing[@]})) already done)," \
     "rpict (view of ${view_path##*/}) $RPICT_OPTS${AMB_OPT:+ $AMB_OPT}"
-if ((${#todo[@]})); then
+if ((${#missing[@]})); then
     if [[ $mode == shared ]]; then
-        for k in "${todo[@]}"; do
+        for k in "${missing[@]}"; do
             render_frame "$k" || exit 1
         done
     else
         export -f render_frame now elapsed
-        PARALLEL_SHELL=bash parallel --will-cite --jobs "$jobs" --halt soon,fail=1 render_frame ::: "${todo[@]}" ||
+        PARALLEL_SHELL=bash parallel --will-cite --jobs "$jobs" --halt soon,fail=1 render_frame ::: "${missing[@]}" ||
             {
                 echo "walk.sh: stopped; run the same command again to render only what is missing" >&2
                 exit 1
@@ -194,14 +194,14 @@ if ((${#todo[@]})); then
 fi
 
 makespan=$(elapsed "$t_start" "$(now)")
-if ((${#todo[@]} == nframes)); then
+if ((${#missing[@]} == nframes)); then
     printf 'makespan=%s\nwhen=%s\n' "$makespan" "$(date '+%Y-%m-%d %H:%M:%S')" >"$out/timing.txt"
 fi
 job_seconds=$(find "$out/times" -name 'frame_*.txt' -exec cat {} + | awk '{ s += $1 } END { printf "%.2f", s }')
 {
     echo "mode=$mode"
     echo "frames=$nframes"
-    echo "frames_rendered=${#todo[@]}"
+    echo "frames_rendered=${#missing[@]}"
     echo "makespan=$makespan"
     echo "makespan_full=$(sed -n 's/^makespan=//p' "$out/timing.txt" 2>/dev/null || true)"
     echo "job_seconds=$job_seconds"
@@ -210,4 +210,4 @@ job_seconds=$(find "$out/times" -name 'frame_*.txt' -exec cat {} + | awk '{ s +=
     echo "rpict=rpict VIEW $RPICT_OPTS${AMB_OPT:+ $AMB_OPT} scene.oct"
 } >"$out/summary.txt.tmp.$$"
 mv -f "$out/summary.txt.tmp.$$" "$out/summary.txt"
-((quiet)) || echo "walk.sh: done in $makespan s (${#todo[@]} of $nframes frames rendered; frames: $out/frames/)"
+((quiet)) || echo "walk.sh: done in $makespan s (${#missing[@]} of $nframes frames rendered; frames: $out/frames/)"

@@ -22,38 +22,44 @@ float icg_ward(const float wo[3], const float wi[3], const float n[3], float alp
     return expf(-tan2 / alpha2) * hh / (PI_F * alpha2 * hn2 * hn2);
 }
 
+/* wo mirrored about the unit half vector h into wi, and the sample's weight.
+ * wi's density is the half vector's, exp(-tan2 / alpha2) / (pi alpha2
+ * cos_h^3) (with sqrt(au2 av2) for alpha2 when anisotropic), over 4 h.wo;
+ * the lobe x cos_i over it leaves cos_i / (h.wo cos_h), and
+ * cos_i + cos_o = 2 h.wo cos_h: Radiance's W-G-M-D weight. */
+static float mirror_and_weigh(const float h[3], const float wo[3], const float n[3], float wi[3])
+{
+    float ho = dot3(h, wo);
+    for (int k = 0; k < 3; k++)
+        wi[k] = 2 * ho * h[k] - wo[k];
+    float cos_i = dot3(wi, n), cos_o = dot3(wo, n);
+    if (ho <= 0 || cos_i <= 0 || cos_o <= 0)
+        return 0;
+    return 2 * cos_i / (cos_i + cos_o);
+}
+
 float icg_ward_sample(const float wo[3], const float n[3], float alpha2, float u1, float u2, float wi[3])
 {
     float tan2 = -alpha2 * logf(fmaxf(u1, 1e-7f)), cos_h = 1.0f / sqrtf(1 + tan2);
     float sin_h = sqrtf(fmaxf(0, 1 - cos_h * cos_h)), phi = 2 * PI_F * u2, h[3];
     icg_onb_to_world(n, sin_h * cosf(phi), sin_h * sinf(phi), cos_h, h);
-    float ho = dot3(h, wo);
-    for (int k = 0; k < 3; k++)
-        wi[k] = 2 * ho * h[k] - wo[k];
-    float cos_i = dot3(wi, n), cos_o = dot3(wo, n);
-    /* wi's density is the half vector's, exp(-tan2 / alpha2) / (pi alpha2
-     * cos_h^3), over 4 h.wo; the lobe x cos_i over it leaves
-     * cos_i / (h.wo cos_h), and cos_i + cos_o = 2 h.wo cos_h */
-    if (ho <= 0 || cos_i <= 0 || cos_o <= 0)
-        return 0;
-    return 2 * cos_i / (cos_i + cos_o);
+    return mirror_and_weigh(h, wo, n, wi);
 }
 
 void icg_lobe_setup(icg_lobe *l, const float n[3], const float *orient, float au, float av)
 {
     memcpy(l->n, n, sizeof l->n);
     l->au2 = au * au, l->av2 = av * av;
-    l->aniso = orient && l->au2 != l->av2;
-    if (!l->aniso) {
-        l->au2 = l->av2 = orient ? 0.5f * (l->au2 + l->av2) : l->au2;
-        return;
-    }
     /* v = n x orient, u = v x n: u is the orientation made perpendicular to n */
-    float v[3] = {n[1] * orient[2] - n[2] * orient[1], n[2] * orient[0] - n[0] * orient[2],
-                  n[0] * orient[1] - n[1] * orient[0]};
-    float len = sqrtf(dot3(v, v));
-    if (!(len > 1e-6f)) { /* orientation along the normal: Radiance punts to an isotropic lobe */
-        l->aniso = false;
+    float v[3] = {0, 0, 0}, len = 0;
+    if (orient) {
+        v[0] = n[1] * orient[2] - n[2] * orient[1];
+        v[1] = n[2] * orient[0] - n[0] * orient[2];
+        v[2] = n[0] * orient[1] - n[1] * orient[0];
+        len = sqrtf(dot3(v, v));
+    }
+    l->aniso = l->au2 != l->av2 && len > 1e-6f;
+    if (!l->aniso) { /* along the normal Radiance punts to the mean square roughness */
         l->au2 = l->av2 = 0.5f * (l->au2 + l->av2);
         return;
     }
@@ -93,13 +99,7 @@ float icg_lobe_sample(const icg_lobe *l, const float wo[3], float u1, float u2, 
     float hl = sqrtf(dot3(h, h));
     for (int k = 0; k < 3; k++)
         h[k] /= hl;
-    float ho = dot3(h, wo);
-    for (int k = 0; k < 3; k++)
-        wi[k] = 2 * ho * h[k] - wo[k];
-    float cos_i = dot3(wi, l->n), cos_o = dot3(wo, l->n);
-    if (ho <= 0 || cos_i <= 0 || cos_o <= 0)
-        return 0;
-    return 2 * cos_i / (cos_i + cos_o); /* the same W-G-M-D weight */
+    return mirror_and_weigh(h, wo, l->n, wi);
 }
 
 float icg_fresnel_estimate(float cos_i)

@@ -52,8 +52,7 @@ typedef struct {
     bool shuffled;        /* perm_u, perm_v are set */
     unsigned char perm_u[ICG_MAX_PIECES_PER_SIDE], perm_v[ICG_MAX_PIECES_PER_SIDE];
     double psa;           /* projected solid angle: closed form, or an estimate */
-    float reach;          /* a glow's radius: no light from its points farther than this (else infinite) */
-    const icg_material *spot; /* a spotlight's material, else NULL */
+    const icg_material *emitter; /* the light's material: its radiance, a glow's radius, a spot's cone */
     bool exact;           /* psa is the closed form */
     float potential[3];   /* unoccluded contribution */
     float brightness;     /* its luminance: the sort key */
@@ -96,7 +95,7 @@ void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, const fl
 {
     path->counts->shadow++;
     tr[0] = tr[1] = tr[2] = 1;
-    if (!in->has_glass) {
+    if (!in->has_see_through) {
         if (icg_scene_occluded(in->scene, org, dir, 0, dist))
             tr[0] = tr[1] = tr[2] = 0;
         return;
@@ -178,13 +177,14 @@ static void jitter(const icg_integrator *in, icg_path *path, const icg_direct_qu
 static bool beyond_reach(const icg_integrator *in, const source *src, const float above[3],
                          const icg_light_sample *ls)
 {
-    if (isinf(src->reach))
+    if (src->emitter->type != ICG_MAT_GLOW)
         return false;
+    float reach = src->emitter->glow_radius;
     const icg_light *l = &in->lights[src->light];
     if (l->kind != ICG_LIGHT_QUADRIC)
-        return ls->distance > src->reach;
+        return ls->distance > reach;
     float d[3] = {l->centre[0] - above[0], l->centre[1] - above[1], l->centre[2] - above[2]};
-    return dot3(d, d) > src->reach * src->reach;
+    return dot3(d, d) > reach * reach;
 }
 
 /* The point in piece (iu, iv) of source src, its share and its glossy weight. */
@@ -203,8 +203,8 @@ static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_d
     if (cos_i <= 0 || dot3(ls.dir, sf->ng) <= 0 || beyond_reach(in, src, above, &ls))
         return;
     float spot = 1;
-    if (src->spot) { /* Radiance's spotout() and its focus: as if the light stood farther back */
-        const icg_material *m = src->spot;
+    if (src->emitter->spot) { /* Radiance's spotout() and its focus: as if the light stood farther back */
+        const icg_material *m = src->emitter;
         if (-dot3(ls.dir, m->spot_aim) < m->spot_cos)
             return;
         float d = ls.distance / (ls.distance + m->spot_focus);
@@ -252,7 +252,7 @@ static void trace_pieces(const icg_integrator *in, icg_path *path, const float a
             path->counts->shadow += (uint64_t)m;
             for (int j = 0; j < m; j++) {
                 piece *b = &pcs[batch[j]];
-                if (blocked[j] && in->has_glass)
+                if (blocked[j] && in->has_see_through)
                     icg_shadow_transmittance(in, path, above, b->dir, b->dist, b->tr);
                 else
                     b->tr[0] = b->tr[1] = b->tr[2] = blocked[j] ? 0.0f : 1.0f;
@@ -336,7 +336,7 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
 {
     piece *pcs = path->scratch->pieces;
     int ku = src->ku, kv = src->kv, n = ku * kv;
-    const float *radiance = in->materials[in->lights[src->light].material].color;
+    const float *radiance = src->emitter->color;
     if (n == 1 && !src->exact) { /* one piece (most hits of a cache record's rays): one ray */
         piece *pc = &pcs[0];
         piece_geometry(in, path, q, src, above, sf, 0, 0, pc);
@@ -433,6 +433,7 @@ static bool source_setup(const icg_integrator *in, const icg_direct_query *q, in
 {
     const icg_render_options *opt = in->opt;
     src->light = light;
+    src->emitter = &in->materials[in->lights[light].material];
     if (q->fine)
         icg_light_pieces(in->scene, light, above, opt->camera_subdivision, ICG_MAX_PIECES_PER_SIDE, &src->ku,
                          &src->kv);
@@ -442,14 +443,11 @@ static bool source_setup(const icg_integrator *in, const icg_direct_query *q, in
     src->shuffled = false;
     src->pattern = icg_hash_mix(((uint64_t)q->pattern << 32) ^ ((uint64_t)(uint32_t)light << 8) ^
                                 (uint64_t)(src->ku * 17 + src->kv));
-    /* a glow lights points within its radius only, piece by piece as
-     * Radiance tests each sample's distance (source.c, SPROX) */
-    const icg_material *lm = &in->materials[in->lights[light].material];
-    src->reach = lm->type == ICG_MAT_GLOW ? lm->glow_radius : INFINITY;
-    src->spot = lm->spot ? lm : NULL;
     /* the closed form has no room for a Fresnel factor that varies over the
-     * light, nor for a glow's radius or a spotlight's cone cutting through it */
-    src->exact = q->fine && !sf->fresnel_diffuse && isinf(src->reach) && !src->spot &&
+     * light, nor for a glow's radius (within which alone it lights, piece
+     * by piece as Radiance tests each sample's distance: source.c, SPROX) or
+     * a spotlight's cone cutting through it */
+    src->exact = q->fine && !sf->fresnel_diffuse && src->emitter->type != ICG_MAT_GLOW && !src->emitter->spot &&
                  icg_light_projected_solid_angle(in->scene, light, above, sf->ns, &src->psa);
     if (!ranked)
         return !src->exact || src->psa > 0 || sf->glossy;
@@ -458,7 +456,7 @@ static bool source_setup(const icg_integrator *in, const icg_direct_query *q, in
         src->psa = share;
     if (!(src->psa > 0) && !(lobe > 0))
         return false;
-    const float *radiance = in->materials[in->lights[light].material].color;
+    const float *radiance = src->emitter->color;
     for (int k = 0; k < 3; k++)
         src->potential[k] = radiance[k] * (float)(sf->diffuse[k] / PI_F * src->psa + sf->spec_color[k] * lobe);
     src->brightness = icg_luminance_f(src->potential);

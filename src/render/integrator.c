@@ -43,7 +43,7 @@ void icg_integrator_init(icg_integrator *in, const icg_scene *scene, const icg_r
     int count;
     in->materials = icg_scene_materials(scene, &count);
     for (int i = 0; i < count; i++)
-        in->has_glass |= in->materials[i].type == ICG_MAT_GLASS || in->materials[i].type == ICG_MAT_ILLUM;
+        in->has_see_through |= in->materials[i].type == ICG_MAT_GLASS || in->materials[i].type == ICG_MAT_ILLUM;
     in->lights = icg_scene_lights(scene, &in->light_count);
     in->cache = opt->cache;
     float lo[3], hi[3], extent = 0;

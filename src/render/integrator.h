@@ -24,7 +24,7 @@ typedef struct {
     int light_count;
     const icg_render_options *opt;
     float offset;        /* ray origin offset against self-intersection, world units */
-    bool has_glass;      /* shadow rays must look through glass (and illum surfaces) */
+    bool has_see_through; /* surfaces shadow rays pass through (glass, illum): a blocked ray looks on */
     icg_cache *cache;    /* irradiance cache, or NULL: brute force */
 } icg_integrator;
 

@@ -46,6 +46,16 @@ static icg_status check_color(const where *w, const double *c, const char *what,
     return ICG_OK;
 }
 
+/* plastic, metal and their anisotropic kin: a reflectance r g b and a specularity in [0, 1] */
+static icg_status check_reflector(const where *w, const double *r, icg_error *err)
+{
+    icg_status st = check_color(w, r, "reflectance", err);
+    if (!st && (r[3] < 0 || r[3] > 1))
+        st = icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "specularity must be in [0, 1], got %g", WHERE_ARGS(w),
+                           r[3]);
+    return st;
+}
+
 static icg_status add_material(icg_scene *s, const where *w, int nstr, const char *const *strs, int nint,
                                int nreal, const double *r, const icg_xform *xf, icg_error *err)
 {
@@ -55,11 +65,8 @@ static icg_status add_material(icg_scene *s, const where *w, int nstr, const cha
     const char *t = w->type;
     icg_status st;
     if (!strcmp(t, "plastic") || !strcmp(t, "metal")) {
-        if ((st = check_counts(w, nstr, nint, nreal, 5, err)) || (st = check_color(w, r, "reflectance", err)))
+        if ((st = check_counts(w, nstr, nint, nreal, 5, err)) || (st = check_reflector(w, r, err)))
             return st;
-        if (r[3] < 0 || r[3] > 1)
-            return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "specularity must be in [0, 1], got %g",
-                                 WHERE_ARGS(w), r[3]);
         if (r[4] < 0)
             return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "roughness must not be negative, got %g",
                                  WHERE_ARGS(w), r[4]);
@@ -83,11 +90,8 @@ static icg_status add_material(icg_scene *s, const where *w, int nstr, const cha
                                      WHERE_ARGS(w), strs[k]);
             o[k] = (float)d;
         }
-        if ((st = check_counts(w, 0, nint, nreal, 6, err)) || (st = check_color(w, r, "reflectance", err)))
+        if ((st = check_counts(w, 0, nint, nreal, 6, err)) || (st = check_reflector(w, r, err)))
             return st;
-        if (r[3] < 0 || r[3] > 1)
-            return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "specularity must be in [0, 1], got %g",
-                                 WHERE_ARGS(w), r[3]);
         if (!(r[4] > 1e-6 && r[5] > 1e-6))
             return icg_error_set(err, ICG_ERR_INPUT,
                                  WHERE_FMT "roughness must be above 0 in both directions, got %g and %g",
