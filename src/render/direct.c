@@ -46,7 +46,10 @@ typedef struct {
 
 /* One light as the point sees it. */
 typedef struct {
-    int light, ku, kv;
+    int slot;             /* its place in the list: a light, or after them a virtual source */
+    int light, ku, kv;    /* the light sampled (a virtual source's real light) */
+    const icg_virtual *virt; /* a light seen in mirrors, or NULL */
+    float from[3];        /* where the light is sampled from: the point, or its image in virt's mirrors */
     float inv_pieces;     /* 1 / (ku kv) */
     uint64_t pattern;     /* camera quality: the hash the positions on this light come from */
     bool shuffled;        /* perm_u, perm_v are set */
@@ -105,16 +108,8 @@ void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, const fl
         icg_hit h;
         if (!icg_scene_intersect(in->scene, p, dir, 0, dist, &h))
             return;
-        const icg_material *m = &in->materials[h.material];
-        if (m->type == ICG_MAT_ILLUM) /* another light's illum: its alternate material, or nothing */
-            m = m->alternate >= 0 ? &in->materials[m->alternate] : NULL;
-        if (m && m->type != ICG_MAT_GLASS)
+        if (!icg_see_through(in, &h, dir, tr))
             break;
-        float refl[3], t[3] = {1, 1, 1};
-        if (m)
-            icg_glass_coefficients(m, fabsf(dot3(dir, h.geo_normal)), refl, t);
-        for (int k = 0; k < 3; k++)
-            tr[k] *= t[k];
         for (int k = 0; k < 3; k++)
             p[k] = h.pos[k] + in->offset * dir[k];
         dist -= h.t + in->offset;
@@ -171,11 +166,42 @@ static void jitter(const icg_integrator *in, icg_path *path, const icg_direct_qu
     *jv = 0.5f + dj * (b - 0.5f);
 }
 
+/* A point of piece (iu, iv) of src seen from the point, its direction in
+ * the world; *spot the spotlight's factor, false outside the cone. */
+static bool sample_piece(const icg_integrator *in, const source *src, int iu, int iv, float ju, float jv,
+                         icg_light_sample *ls, float *spot)
+{
+    *spot = 1;
+    if (!icg_light_sample_piece(in->scene, src->light, src->from, src->ku, src->kv, iu, iv, ju, jv, ls) ||
+        !(ls->solid_angle > 0))
+        return false;
+    if (src->emitter->spot) { /* Radiance's spotout() and its focus: as if the light stood farther back */
+        const icg_material *m = src->emitter;
+        if (-dot3(ls->dir, m->spot_aim) < m->spot_cos)
+            return false;
+        float d = ls->distance / (ls->distance + m->spot_focus);
+        *spot = d * d;
+    }
+    if (src->virt)
+        icg_virtual_unfold(in, src->virt, 0, ls->dir, ls->dir);
+    return true;
+}
+
+/* The light that gets along a shadow ray of src: through glass, or for a
+ * virtual source by way of its mirrors. */
+static void source_shadow(const icg_integrator *in, icg_path *path, const source *src, const float above[3],
+                          const float dir[3], float dist, float tr[3])
+{
+    if (src->virt)
+        icg_virtual_transmittance(in, path, src->virt, 0, above, dir, dist, tr);
+    else
+        icg_shadow_transmittance(in, path, above, dir, dist, tr);
+}
+
 /* Whether a glow's sample is beyond its radius: by the distance to the
  * sample on a planar glow, to the centre of a sphere or other quadric (where
  * Radiance's samples of a sphere lie, on the disc through its centre). */
-static bool beyond_reach(const icg_integrator *in, const source *src, const float above[3],
-                         const icg_light_sample *ls)
+static bool beyond_reach(const icg_integrator *in, const source *src, const icg_light_sample *ls)
 {
     if (src->emitter->type != ICG_MAT_GLOW)
         return false;
@@ -183,33 +209,26 @@ static bool beyond_reach(const icg_integrator *in, const source *src, const floa
     const icg_light *l = &in->lights[src->light];
     if (l->kind != ICG_LIGHT_QUADRIC)
         return ls->distance > reach;
-    float d[3] = {l->centre[0] - above[0], l->centre[1] - above[1], l->centre[2] - above[2]};
+    const float *p = src->from;
+    float d[3] = {l->centre[0] - p[0], l->centre[1] - p[1], l->centre[2] - p[2]};
     return dot3(d, d) > reach * reach;
 }
 
 /* The point in piece (iu, iv) of source src, its share and its glossy weight. */
 static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_direct_query *q, source *src,
-                           const float above[3], const icg_surface *sf, int iu, int iv, piece *pc)
+                           const icg_surface *sf, int iu, int iv, piece *pc)
 {
     float ju, jv;
     jitter(in, path, q, src, iu, iv, &ju, &jv);
     icg_light_sample ls;
     pc->state = 1;
     pc->share = pc->spec = 0;
-    if (!icg_light_sample_piece(in->scene, src->light, above, src->ku, src->kv, iu, iv, ju, jv, &ls) ||
-        !(ls.solid_angle > 0))
+    float spot;
+    if (!sample_piece(in, src, iu, iv, ju, jv, &ls, &spot))
         return;
     float cos_i = dot3(ls.dir, sf->ns);
-    if (cos_i <= 0 || dot3(ls.dir, sf->ng) <= 0 || beyond_reach(in, src, above, &ls))
+    if (cos_i <= 0 || dot3(ls.dir, sf->ng) <= 0 || beyond_reach(in, src, &ls))
         return;
-    float spot = 1;
-    if (src->emitter->spot) { /* Radiance's spotout() and its focus: as if the light stood farther back */
-        const icg_material *m = src->emitter;
-        if (-dot3(ls.dir, m->spot_aim) < m->spot_cos)
-            return;
-        float d = ls.distance / (ls.distance + m->spot_focus);
-        spot = d * d;
-    }
     memcpy(pc->dir, ls.dir, sizeof pc->dir);
     pc->dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - in->offset;
     if (!(pc->dist > 0))
@@ -224,9 +243,22 @@ static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_d
 /* The shadow rays of pieces pcs[idx[0..n)] whose geometry is known, 16 at
  * a time: they leave one point for one light, so Embree traverses them
  * together. In a scene with glass a blocked ray is followed through it. */
-static void trace_pieces(const icg_integrator *in, icg_path *path, const float above[3], piece *pcs, const int *idx,
-                         int n)
+static void trace_pieces(const icg_integrator *in, icg_path *path, const source *src, const float above[3],
+                         piece *pcs, const int *idx, int n)
 {
+    if (src->virt) { /* folded back through mirrors: one at a time */
+        for (int i = 0; i < n; i++) {
+            piece *pc = &pcs[idx[i]];
+            if (pc->state != 1)
+                continue;
+            pc->state = 2;
+            if (pc->share > 0 || pc->spec > 0)
+                icg_virtual_transmittance(in, path, src->virt, 0, above, pc->dir, pc->dist, pc->tr);
+            else
+                pc->tr[0] = pc->tr[1] = pc->tr[2] = 0;
+        }
+        return;
+    }
     int batch[ICG_SHADOW_PACKET], m = 0;
     for (int i = 0; i <= n; i++) {
         piece *pc = i < n ? &pcs[idx[i]] : NULL;
@@ -277,14 +309,17 @@ static bool corners_agree(const icg_integrator *in, icg_path *path, const source
 {
     static const float at[4][2] = {{0.001f, 0.001f}, {0.999f, 0.001f}, {0.001f, 0.999f}, {0.999f, 0.999f}};
     for (int c = 0; c < 4; c++) {
+        source whole = *src; /* the light uncut */
+        whole.ku = whole.kv = 1;
         icg_light_sample ls;
-        if (!icg_light_sample_piece(in->scene, src->light, above, 1, 1, 0, 0, at[c][0], at[c][1], &ls) ||
-            dot3(ls.dir, sf->ns) <= 0 || dot3(ls.dir, sf->ng) <= 0)
+        float spot;
+        if (!sample_piece(in, &whole, 0, 0, at[c][0], at[c][1], &ls, &spot) || dot3(ls.dir, sf->ns) <= 0 ||
+            dot3(ls.dir, sf->ng) <= 0)
             continue;
         float dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - in->offset, tr[3];
         if (!(dist > 0))
             continue;
-        icg_shadow_transmittance(in, path, above, ls.dir, dist, tr);
+        source_shadow(in, path, src, above, ls.dir, dist, tr);
         bool dark = tr[0] == 0 && tr[1] == 0 && tr[2] == 0;
         if (dark != blocked)
             return false;
@@ -339,10 +374,10 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
     const float *radiance = src->emitter->color;
     if (n == 1 && !src->exact) { /* one piece (most hits of a cache record's rays): one ray */
         piece *pc = &pcs[0];
-        piece_geometry(in, path, q, src, above, sf, 0, 0, pc);
+        piece_geometry(in, path, q, src, sf, 0, 0, pc);
         if (!(pc->share > 0) && !(pc->spec > 0))
             return;
-        icg_shadow_transmittance(in, path, above, pc->dir, pc->dist, pc->tr);
+        source_shadow(in, path, src, above, pc->dir, pc->dist, pc->tr);
         for (int k = 0; k < 3; k++)
             out[k] += radiance[k] * pc->tr[k] * (sf->diffuse[k] / PI_F * pc->share + sf->spec_color[k] * pc->spec);
         return;
@@ -358,9 +393,9 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
         for (int a = 0; a < cu; a++) {
             int iu = coarse_index(a, cu, ku), iv = coarse_index(b, cv, kv), p = iv * ku + iu;
             coarse[nc++] = p;
-            piece_geometry(in, path, q, src, above, sf, iu, iv, &pcs[p]);
+            piece_geometry(in, path, q, src, sf, iu, iv, &pcs[p]);
         }
-    trace_pieces(in, path, above, pcs, coarse, nc);
+    trace_pieces(in, path, src, above, pcs, coarse, nc);
     bool blocked = false;
     float vis[3] = {1, 1, 1};
     /* the corners only at camera quality: elsewhere a missed sliver is
@@ -374,11 +409,11 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
     int *rest = path->scratch->order, nr = 0;
     for (int p = 0; p < n && need_geometry; p++)
         if (pcs[p].state == 0) {
-            piece_geometry(in, path, q, src, above, sf, p % ku, p / ku, &pcs[p]);
+            piece_geometry(in, path, q, src, sf, p % ku, p / ku, &pcs[p]);
             rest[nr++] = p;
         }
     if (!agreed)
-        trace_pieces(in, path, above, pcs, rest, nr);
+        trace_pieces(in, path, src, above, pcs, rest, nr);
     double share = 0, seen[3] = {0, 0, 0}, spec[3] = {0, 0, 0};
     for (int p = 0; p < n; p++) {
         piece *pc = &pcs[p];
@@ -402,20 +437,22 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
 /* The light's share of the projected solid angle from a look at a few
  * points: its centre, or 2 x 2 piece centres when the centre is below the
  * horizon. Glossy: also the lobe's. Enough to rank a light. */
-static double probe(const icg_integrator *in, int light, const float above[3], const icg_surface *sf, double *lobe)
+static double probe(const icg_integrator *in, const source *src, const icg_surface *sf, double *lobe)
 {
     double share = 0;
     *lobe = 0;
     for (int side = 1; side <= 2 && !(share > 0); side++)
         for (int i = 0; i < side * side; i++) {
+            source cut = *src;
+            cut.ku = cut.kv = side;
             icg_light_sample ls;
-            if (!icg_light_sample_piece(in->scene, light, above, side, side, i % side, i / side, 0.5f, 0.5f, &ls) ||
-                !(ls.solid_angle > 0))
+            float spot;
+            if (!sample_piece(in, &cut, i % side, i / side, 0.5f, 0.5f, &ls, &spot))
                 continue;
             float cos_i = dot3(ls.dir, sf->ns);
             if (cos_i <= 0)
                 continue;
-            double s = cos_i * ls.solid_angle / (side * side);
+            double s = cos_i * ls.solid_angle * spot / (side * side);
             share += s;
             if (sf->glossy)
                 *lobe += sf->rspec * icg_lobe_value(sf->lobe, sf->wo, ls.dir) * s;
@@ -428,37 +465,54 @@ static double probe(const icg_integrator *in, int light, const float above[3], c
  * used at camera quality only: elsewhere the hundreds of rays of a cache
  * record average the pieces' own sum as well, for less. False when the
  * light cannot light the point. */
-static bool source_setup(const icg_integrator *in, const icg_direct_query *q, int light, const float above[3],
+static bool source_setup(const icg_integrator *in, const icg_direct_query *q, int slot, const float above[3],
                          const icg_surface *sf, bool ranked, source *src)
 {
     const icg_render_options *opt = in->opt;
-    src->light = light;
+    src->slot = slot;
+    src->virt = slot < in->light_count ? NULL : &in->virtuals[slot - in->light_count];
+    int light = src->light = src->virt ? src->virt->light : slot;
     src->emitter = &in->materials[in->lights[light].material];
+    /* a virtual source is the light seen from the point's mirror image,
+     * with the surface's normal turned the same way */
+    float normal[3];
+    const float *ns = sf->ns;
+    if (src->virt) {
+        if (!icg_virtual_reaches(in, src->virt, above))
+            return false;
+        icg_virtual_image(in, src->virt, 0, true, above, src->from);
+        icg_virtual_image(in, src->virt, 0, false, sf->ns, normal);
+        ns = normal;
+    } else {
+        memcpy(src->from, above, sizeof src->from);
+    }
     if (q->fine)
-        icg_light_pieces(in->scene, light, above, opt->camera_subdivision, ICG_MAX_PIECES_PER_SIDE, &src->ku,
+        icg_light_pieces(in->scene, light, src->from, opt->camera_subdivision, ICG_MAX_PIECES_PER_SIDE, &src->ku,
                          &src->kv);
     else
-        icg_light_pieces(in->scene, light, above, opt->source_subdivision, OTHER_MAX_SIDE, &src->ku, &src->kv);
+        icg_light_pieces(in->scene, light, src->from, opt->source_subdivision, OTHER_MAX_SIDE, &src->ku,
+                         &src->kv);
     src->inv_pieces = 1.0f / (float)(src->ku * src->kv);
     src->shuffled = false;
-    src->pattern = icg_hash_mix(((uint64_t)q->pattern << 32) ^ ((uint64_t)(uint32_t)light << 8) ^
+    src->pattern = icg_hash_mix(((uint64_t)q->pattern << 32) ^ ((uint64_t)(uint32_t)slot << 8) ^
                                 (uint64_t)(src->ku * 17 + src->kv));
     /* the closed form has no room for a Fresnel factor that varies over the
      * light, nor for a glow's radius (within which alone it lights, piece
      * by piece as Radiance tests each sample's distance: source.c, SPROX) or
      * a spotlight's cone cutting through it */
     src->exact = q->fine && !sf->fresnel_diffuse && src->emitter->type != ICG_MAT_GLOW && !src->emitter->spot &&
-                 icg_light_projected_solid_angle(in->scene, light, above, sf->ns, &src->psa);
+                 icg_light_projected_solid_angle(in->scene, light, src->from, ns, &src->psa);
     if (!ranked)
         return !src->exact || src->psa > 0 || sf->glossy;
-    double lobe = 0, share = !src->exact || sf->glossy ? probe(in, light, above, sf, &lobe) : 0;
+    double lobe = 0, share = !src->exact || sf->glossy ? probe(in, src, sf, &lobe) : 0;
     if (!src->exact)
         src->psa = share;
     if (!(src->psa > 0) && !(lobe > 0))
         return false;
-    const float *radiance = src->emitter->color;
+    const float *radiance = src->emitter->color, *relayed = src->virt ? src->virt->color : NULL;
     for (int k = 0; k < 3; k++)
-        src->potential[k] = radiance[k] * (float)(sf->diffuse[k] / PI_F * src->psa + sf->spec_color[k] * lobe);
+        src->potential[k] = radiance[k] * (relayed ? relayed[k] : 1) *
+                            (float)(sf->diffuse[k] / PI_F * src->psa + sf->spec_color[k] * lobe);
     src->brightness = icg_luminance_f(src->potential);
     return src->brightness > 0;
 }
@@ -468,7 +522,7 @@ static int by_brightness(const void *a, const void *b)
     float x = ((const source *)a)->brightness, y = ((const source *)b)->brightness;
     if (x != y)
         return x > y ? -1 : 1;
-    int i = ((const source *)a)->light, j = ((const source *)b)->light; /* ties: a fixed order */
+    int i = ((const source *)a)->slot, j = ((const source *)b)->slot; /* ties: a fixed order */
     return (i > j) - (i < j);
 }
 
@@ -476,9 +530,10 @@ void icg_direct_light(const icg_integrator *in, icg_path *path, const float abov
                       const icg_direct_query *q, float out[3])
 {
     source *srcs = path->scratch->sources;
-    bool ranked = in->light_count > MIN_TESTED;
+    int total = in->light_count + in->virtual_count;
+    bool ranked = total > MIN_TESTED;
     int count = 0;
-    for (int l = 0; l < in->light_count; l++)
+    for (int l = 0; l < total; l++)
         if (source_setup(in, q, l, above, sf, ranked, &srcs[count]))
             count++;
     if (count == 0)

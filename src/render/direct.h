@@ -49,4 +49,33 @@ void icg_direct_light(const icg_integrator *in, icg_path *path, const float abov
 void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, const float org[3], const float dir[3],
                               float dist, float tr[3]);
 
+/* Whether a shadow ray passes the surface it hit (glass, an illum whose
+ * alternate is glass or void); tr is multiplied by what gets through. */
+bool icg_see_through(const icg_integrator *in, const icg_hit *hit, const float dir[3], float tr[3]);
+
+/* Virtual sources (virtual.c). icg_virtuals_build makes every light's
+ * images in the scene's planar mirrors, up to opt->direct_relays mirrors
+ * deep, and drops those the pretest (-dp) finds no light through; the
+ * caller frees *out. */
+icg_status icg_virtuals_build(const icg_integrator *in, icg_virtual **out, int *count, icg_error *err);
+
+/* The mirror image of pos (a point, or with point false a direction)
+ * through v's mirrors from the first-th on: where the light is sampled from. */
+void icg_virtual_image(const icg_integrator *in, const icg_virtual *v, int first, bool point, const float pos[3],
+                       float out[3]);
+
+/* A direction in the image back into the world (the inverse of the above). */
+void icg_virtual_unfold(const icg_integrator *in, const icg_virtual *v, int first, const float dir[3], float out[3]);
+
+/* Whether light from v can reach pos at all: pos before the first mirror's
+ * reflecting side and within the beam the mirror's disc lets through. */
+bool icg_virtual_reaches(const icg_integrator *in, const icg_virtual *v, const float pos[3]);
+
+/* The fraction of v's light that arrives along dir (unit, world) from org,
+ * dist the whole unfolded way to the light: the ray must meet v's mirrors
+ * from the first-th on, on their reflecting side and where they are, with
+ * only glass between; their reflectances included. */
+void icg_virtual_transmittance(const icg_integrator *in, icg_path *path, const icg_virtual *v, int first,
+                               const float org[3], const float dir[3], float dist, float tr[3]);
+
 #endif

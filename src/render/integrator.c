@@ -45,6 +45,7 @@ void icg_integrator_init(icg_integrator *in, const icg_scene *scene, const icg_r
     for (int i = 0; i < count; i++)
         in->has_see_through |= in->materials[i].type == ICG_MAT_GLASS || in->materials[i].type == ICG_MAT_ILLUM;
     in->lights = icg_scene_lights(scene, &in->light_count);
+    in->mirrors = icg_scene_mirrors(scene, &in->mirror_count);
     in->cache = opt->cache;
     float lo[3], hi[3], extent = 0;
     icg_scene_bounds(scene, lo, hi);
@@ -95,17 +96,13 @@ static ray_state specular_child(const ray_state *st, float coefficient, bool see
     return c;
 }
 
-/* A planar mirror's image of a light source is light Radiance delivers
- * through a virtual source (-dv), to every point the mirror sees the source
- * for; icgrid has no virtual sources yet, so a path that reaches a flat
- * mirror keeps counting what it finds beyond (noisier, the same light on
- * average). Curved mirrors get no virtual sources in Radiance either: past a
- * diffuse bounce their images of sources are dropped, as Radiance drops them. */
+/* Past a diffuse bounce a mirror's images of light sources are not
+ * counted, as in Radiance: a planar mirror's arrive through its virtual
+ * sources (-dr, virtual.c), a curved mirror's are dropped. */
 static void shade_mirror(const icg_integrator *in, icg_path *path, const float dir[3], const float ns[3],
-                         const float above[3], const icg_material *m, bool flat, const ray_state *st,
-                         float out[3])
+                         const float above[3], const icg_material *m, const ray_state *st, float out[3])
 {
-    ray_state child = specular_child(st, icg_luminance_f(m->color), st->count_emitters || flat);
+    ray_state child = specular_child(st, icg_luminance_f(m->color), st->count_emitters);
     if (!(child.weight >= MIN_BRANCH_WEIGHT))
         return;
     float r[3], tmp[3];
@@ -378,7 +375,7 @@ static void shade(const icg_integrator *in, icg_path *path, const float dir[3], 
     bool may_reflect = st->spec_depth < in->opt->max_reflections;
     if (m->type == ICG_MAT_MIRROR) {
         if (may_reflect)
-            shade_mirror(in, path, dir, ns, above, m, hit->flat, st, out);
+            shade_mirror(in, path, dir, ns, above, m, st, out);
     } else if (m->type == ICG_MAT_GLASS) {
         if (may_reflect)
             shade_glass(in, path, dir, hit, ng, ns, above, m, st, out);

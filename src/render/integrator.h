@@ -16,12 +16,30 @@ typedef struct {
     _Alignas(64) uint64_t camera, shadow, diffuse, specular;
 } icg_ray_counts;
 
+/* A virtual light source (Radiance's, -dr): a light seen in one or more
+ * planar mirrors. The direct calculation samples the real light from the
+ * shading point's mirror image and sends the shadow ray back through the
+ * mirrors: it must meet each one where the mirror is (render/virtual.c). */
+#define ICG_MAX_RELAYS 4 /* -dr at most (render_cmd.c checks it) */
+typedef struct {
+    int light;                   /* the real light */
+    int relays;                  /* mirrors on the way, 1 .. ICG_MAX_RELAYS */
+    int mirror[ICG_MAX_RELAYS];  /* in the order a shadow ray from the lit point meets them */
+    float color[3];              /* the mirrors' reflectances multiplied */
+    float image[3];              /* the light's centre seen in the mirrors (distant: the direction to it) */
+    float radius;                /* half the light's extent (distant: the tangent of half its angle) */
+} icg_virtual;
+
 /* Shared, read-only during a render. */
 typedef struct {
     const icg_scene *scene;
     const icg_material *materials;
     const icg_light *lights;
     int light_count;
+    const icg_virtual *virtuals; /* after the lights in the direct calculation's list */
+    int virtual_count;
+    const icg_mirror *mirrors;
+    int mirror_count;
     const icg_render_options *opt;
     float offset;        /* ray origin offset against self-intersection, world units */
     bool has_see_through; /* surfaces shadow rays pass through (glass, illum): a blocked ray looks on */

@@ -77,6 +77,9 @@ typedef struct {
     float source_jitter;        /* -dj: sample offset within a piece, 0 = its centre, 1 = anywhere */
     float source_threshold;     /* -dt: lights whose potential is below this fraction are not tested */
     float source_certainty;     /* -dc: how many lights ahead the -dt test looks (count^dc) */
+    int direct_relays;          /* -dr: mirrors a light is seen through as a virtual source (rpict: 1) */
+    int direct_pretest;         /* -dp: density of the pretest that drops virtual sources no ray reaches
+                                   (Radiance's; 0: none) */
     bool coarse_shadows;        /* --coarse-shadows: a light whose 4 x 4 first pieces and corners
                                    agree is taken as wholly blocked or visible (default on) */
     int threads;                /* -n; 0 = every core */

@@ -59,6 +59,8 @@ static const option_info options[] = {
     {"-dj", "--source-jitter", 1, "F", "sample offset in a piece: 0 its centre (rpict's look), 1 anywhere (Radiance -dj, default 1)", 0},
     {"-dt", "--source-threshold", 1, "F", "skip the shadow rays of lights whose potential is below F of what was found (Radiance -dt, default 0.05)", 0},
     {"-dc", "--source-certainty", 1, "F", "-dt looks count^F lights ahead (Radiance -dc, default 0.5)", 0},
+    {"-dr", "--direct-relays", 1, "N", "lights seen in planar mirrors light the scene as virtual sources, through up to N mirrors (Radiance -dr, default 1 as rpict; 0: none)", 0},
+    {"-dp", "--direct-pretest", 1, "N", "pretest density: virtual sources that none of about N rays per steradian reaches are dropped (Radiance -dp, default 512; 0: keep every one)", 0},
     {"--coarse-shadows", NULL, 1, "0|1", "1: a light whose first 4 x 4 pieces and corners agree is taken as wholly blocked or visible, so only penumbrae trace every piece; 0: trace every piece (references; default 1)", 0},
     {"--seed", NULL, 1, "S", "another set of random streams and light positions (default 0)", 0},
     {"-n", "--threads", 1, "N", "threads (default: every core); a brute-force image (-aa 0) does not depend on it, a cached one only with -n 1 (which records are made depends on timing)", 0},
@@ -212,6 +214,14 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
         if (!icg_parse_long(v, 1, 1 << 20, &iv))
             return bad_value(err, n, v, "a sample count from 1 to 1048576");
         a->render.samples_per_pixel = (int)iv;
+    } else if (!strcmp(n, "-dr")) {
+        if (!icg_parse_long(v, 0, 4, &iv))
+            return bad_value(err, n, v, "a relay count from 0 to 4");
+        a->render.direct_relays = (int)iv;
+    } else if (!strcmp(n, "-dp")) {
+        if (!icg_parse_long(v, 0, 1 << 20, &iv))
+            return bad_value(err, n, v, "a pretest density from 0 to 2^20");
+        a->render.direct_pretest = (int)iv;
     } else if (!strcmp(n, "--coarse-shadows")) {
         if (!icg_parse_long(v, 0, 1, &iv))
             return bad_value(err, n, v, "0 or 1");

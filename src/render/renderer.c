@@ -53,6 +53,8 @@ void icg_render_options_default(icg_render_options *opt)
     opt->source_jitter = 1.0f;
     opt->source_threshold = 0.05f;
     opt->source_certainty = 0.5f;
+    opt->direct_relays = 1;
+    opt->direct_pretest = 512;
 }
 
 /* Image-plane position of sample s of pixel (px, py): stratified when spp is
@@ -256,6 +258,12 @@ icg_status icg_render_scheduled(const icg_scene *scene, const icg_view *view, in
     }
     icg_integrator in;
     icg_integrator_init(&in, scene, opt);
+    icg_virtual *virtuals = NULL;
+    if ((st = icg_virtuals_build(&in, &virtuals, &in.virtual_count, err))) {
+        icg_image_free(img);
+        return st;
+    }
+    in.virtuals = virtuals;
     job.in = &in;
     job.view = view;
     job.width = width;
@@ -268,6 +276,7 @@ icg_status icg_render_scheduled(const icg_scene *scene, const icg_view *view, in
     atomic_store(&job.pixels_done, 0);
     if (schedule) {
         if (!(schedule->chunk > 0)) {
+            free(virtuals);
             icg_image_free(img);
             return icg_error_set(err, ICG_ERR_INPUT, "a pixel schedule needs chunks of at least one pixel");
         }
@@ -290,7 +299,7 @@ icg_status icg_render_scheduled(const icg_scene *scene, const icg_view *view, in
              ? icg_error_set(err, ICG_ERR_NOMEM, "out of memory")
              : ICG_OK;
     for (int t = 0; t < threads && !st; t++) {
-        st = icg_direct_scratch_create(&job.scratch[t], in.light_count, err);
+        st = icg_direct_scratch_create(&job.scratch[t], in.light_count + in.virtual_count, err);
         /* a cache line of its own for each thread's counters */
         size_t bytes = ((size_t)(opt->ambient_bounces + 1) * sizeof(icg_level_stats) + 63) / 64 * 64;
         if (!st && !(job.cache_counts[t] = aligned_alloc(64, bytes)))
@@ -302,6 +311,7 @@ icg_status icg_render_scheduled(const icg_scene *scene, const icg_view *view, in
         free_job(&job, threads);
         free(tids);
         free(args);
+        free(virtuals);
         icg_image_free(img);
         return st;
     }
@@ -346,5 +356,6 @@ icg_status icg_render_scheduled(const icg_scene *scene, const icg_view *view, in
     free_job(&job, threads);
     free(tids);
     free(args);
+    free(virtuals);
     return st_out;
 }

@@ -203,8 +203,11 @@ static icg_status add_polygon(icg_scene *s, const where *w, int material, int ns
         float p[3] = {(float)r[3 * src], (float)r[3 * src + 1], (float)r[3 * src + 2]};
         icg_xform_point(xf, p, pts[i]);
     }
+    size_t first = s->triangle_count;
     st = icg_polygon_add(s, (const float(*)[3])pts, n, material, err);
     free(pts);
+    if (!st && s->materials[material].type == ICG_MAT_MIRROR)
+        st = icg_scene_add_mirror_polygon(s, first, s->triangle_count - first, err);
     if (st)
         return icg_error_prefix(err, WHERE_FMT, WHERE_ARGS(w));
     return ICG_OK;
@@ -252,7 +255,11 @@ static icg_status add_quadric(icg_scene *s, const where *w, int material, int ns
             q.axis[i] /= l;
         q.r0 = (float)r0 * xf->scale;
         q.r1 = (float)r1 * xf->scale;
-        return icg_scene_add_quadric(s, &q, err);
+        if ((st = icg_scene_add_quadric(s, &q, err)))
+            return st;
+        return s->materials[material].type == ICG_MAT_MIRROR
+                   ? icg_scene_add_mirror_ring(s, (int)s->quadric_count - 1, err)
+                   : ICG_OK;
     }
     bool cylinder = !strcmp(t, "cylinder") || !strcmp(t, "tube");
     if ((st = check_counts(w, nstr, nint, nreal, cylinder ? 7 : 8, err)))

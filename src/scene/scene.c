@@ -171,6 +171,7 @@ void icg_scene_free(icg_scene *s)
     free(s->quadrics);
     free(s->quadric_light);
     free(s->distants);
+    free(s->mirrors);
     free(s->lights);
     free(s);
 }

@@ -91,6 +91,19 @@ typedef struct {
     int material;
 } icg_distant;
 
+/* A planar mirror: a `polygon` or `ring` of material `mirror`, which
+ * relays light sources into the scene (Radiance's virtual source objects). */
+typedef struct {
+    int material;
+    float normal[3];     /* unit normal of the reflecting side */
+    float offset;        /* normal . x on its plane */
+    float centre[3];
+    float radius;        /* of the disc about centre that holds it */
+    float area;
+    size_t first_triangle, triangle_count; /* a polygon's triangles */
+    int quadric;         /* a ring's quadric, or -1 */
+} icg_mirror;
+
 /* What a ray found. Normals face the side the surface was defined with
  * (right-hand rule for polygons); `front` says whether the ray hit that side. */
 typedef struct {
@@ -123,6 +136,11 @@ void icg_scene_free(icg_scene *scene);
 const icg_material *icg_scene_materials(const icg_scene *scene, int *count);
 const icg_light *icg_scene_lights(const icg_scene *scene, int *count);
 const icg_distant *icg_scene_distants(const icg_scene *scene, int *count);
+const icg_mirror *icg_scene_mirrors(const icg_scene *scene, int *count);
+/* Whether `hit` lies on mirror `mirror`. */
+bool icg_scene_hit_on_mirror(const icg_scene *scene, int mirror, const icg_hit *hit);
+/* A point on mirror `mirror` for u1, u2, u3 in [0, 1), uniform by area. */
+void icg_mirror_sample(const icg_scene *scene, int mirror, float u1, float u2, float u3, float pos[3]);
 size_t icg_scene_triangle_count(const icg_scene *scene);
 size_t icg_scene_quadric_count(const icg_scene *scene);
 /* Axis-aligned bounds of all finite geometry. */

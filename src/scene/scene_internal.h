@@ -38,6 +38,9 @@ struct icg_scene {
     icg_distant *distants;
     int distant_count, distant_cap;
 
+    icg_mirror *mirrors;        /* planar mirrors (mirrors.c) */
+    int mirror_count, mirror_cap;
+
     icg_light *lights;          /* sampled emitters (light_table.c) */
     int light_count;
 
@@ -55,6 +58,9 @@ icg_status icg_scene_add_vertex(icg_scene *s, const float p[3], const float *nor
 icg_status icg_scene_add_triangle(icg_scene *s, uint32_t a, uint32_t b, uint32_t c,
                                   int material, bool smooth, icg_error *err);
 icg_status icg_scene_add_quadric(icg_scene *s, const icg_quadric *q, icg_error *err);
+/* A planar mirror: triangles [first, first + count) of one polygon, or a ring. */
+icg_status icg_scene_add_mirror_polygon(icg_scene *s, size_t first, size_t count, icg_error *err);
+icg_status icg_scene_add_mirror_ring(icg_scene *s, int quadric, icg_error *err);
 icg_status icg_scene_add_distant(icg_scene *s, const icg_distant *d, icg_error *err);
 
 /* Triangulates a planar polygon (convex or concave) of n world-space points.

@@ -6,7 +6,10 @@
 # mirror sphere, a gold sphere and a window pane (Radiance's visibility rules:
 # no fireflies, every pixel within 2 x rpict's brightest), and the three kinds
 # of glow (radius positive, zero, negative), spotlights, and a window with an
-# illum. Prints the table.
+# illum, and a room lit by the sun through a mirror light shelf. Then the
+# light of virtual sources alone (-dr 1 less -dr 0, at -ab 0): a planar
+# mirror's images of the sun and a lamp, with their shadows, within 3% of
+# rpict's. Prints the table.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
@@ -27,6 +30,7 @@ cases=(
     "scenes/checks/glows.rad scenes/checks/glows.vf 1 256 256"
     "scenes/checks/spot.rad scenes/checks/spot.vf 1 256 256"
     "scenes/checks/illum.rad scenes/checks/illum.vf 1 256 256"
+    "scenes/checks/lightshelf.rad scenes/checks/lightshelf.vf 1 256 256"
 )
 for c in "${cases[@]}"; do
     read -r scene view ab ad spp <<<"$c"
@@ -45,5 +49,22 @@ for c in "${cases[@]}"; do
         failed=1
     fi
     echo "radiance: -ab $ab $line $verdict"
+done
+# the virtual sources' light alone: both renderers with and without them
+for c in "scenes/checks/lightshelf.rad scenes/checks/lightshelf.vf" "scenes/checks/mirror.rad scenes/checks/mirror.vf"; do
+    read -r scene view <<<"$c"
+    means=()
+    for dr in 0 1; do
+        line=$(OPTIONS="-dr $dr" tests/radiance/compare.sh "$scene" "$view" "$size" 0 64 64 "$out")
+        means+=("$(awk '{for (i = 1; i < NF; i++) if ($i == "icgrid_mean" || $i == "reference_mean") printf "%s ", $(i + 1)}' <<<"$line")")
+    done
+    read -r i0 r0 <<<"${means[0]}"
+    read -r i1 r1 <<<"${means[1]}"
+    verdict=$(awk -v i0="$i0" -v r0="$r0" -v i1="$i1" -v r1="$r1" 'BEGIN {
+        if (!(r1 - r0 > 0.01 * r1)) { printf "FAIL (rpict finds no light from virtual sources)"; exit }
+        q = (i1 - i0) / (r1 - r0)
+        printf "icgrid %.6g rpict %.6g ratio %.4f %s", i1 - i0, r1 - r0, q, (q > 0.97 && q < 1.03) ? "ok" : "FAIL" }')
+    [[ $verdict == *FAIL* ]] && failed=1
+    echo "radiance: virtual sources $(basename "$scene" .rad) $verdict"
 done
 exit $failed

@@ -9,7 +9,8 @@
 # grid (-pa 0 on both sides: exactly SIZE x SIZE pixels).
 #
 # usage: compare.sh SCENE.rad VIEW.vf SIZE AB AD SPP OUTDIR
-# env:   ICGRID (bin/icgrid), TOOLS (folder with imgcmp)
+# env:   ICGRID (bin/icgrid), TOOLS (folder with imgcmp), OPTIONS (more options
+#        of Radiance's meaning for both renderers, e.g. "-dr 0")
 set -euo pipefail
 
 scene=$1 view=$2 size=$3 ab=$4 ad=$5 spp=$6 out=$7
@@ -33,10 +34,10 @@ main() {
     t0=$(date +%s.%N)
     # shellcheck disable=SC2086  # the view line is a list of options
     rpict $viewopts -pa 0 -x $((4 * size)) -y $((4 * size)) -ps 1 -pj 0.67 -aa 0 -ab "$ab" -ad "$ad" -as 0 -lw 0 -lr 8 \
-        -dt 0 -dc 1 -ds 0.05 -dj 1 "$out/$name.oct" | pfilt -1 -pa 0 -x "$size" -y "$size" > "$out/$name.hdr"
+        -dt 0 -dc 1 -ds 0.05 -dj 1 ${OPTIONS:-} "$out/$name.oct" | pfilt -1 -pa 0 -x "$size" -y "$size" > "$out/$name.hdr"
     t1=$(date +%s.%N)
     pvalue -h -H -df -o "$out/$name.hdr" > "$out/$name.raw"
-    "$ICGRID" render -vf "$view" -pa 0 -x "$size" -y "$size" -aa 0 -ab "$ab" --spp "$spp" -lr 8 -q \
+    "$ICGRID" render -vf "$view" -pa 0 -x "$size" -y "$size" -aa 0 -ab "$ab" --spp "$spp" -lr 8 -q ${OPTIONS:-} \
         -o "$out/$name.exr" "$scene"
     t2=$(date +%s.%N)
     local cmp

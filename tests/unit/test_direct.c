@@ -1,5 +1,6 @@
 /* Direct light (src/render/direct.c): converged soft shadows, the same for a
- * point whichever view sees it, glass traced both ways. */
+ * point whichever view sees it, glass traced both ways, lamps seen in a
+ * planar mirror (virtual sources, render/virtual.c) with their shadows. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -136,12 +137,96 @@ static void glass_is_traced_both_ways_so_one_sample_has_no_noise(void **state)
     icg_scene_free(glazed);
 }
 
+/* A 1 m square lamp 1 m over a mirror floor shines down only; the ceiling,
+ * 2 m up, sees it only in the mirror: the lamp's image 1 m under the floor,
+ * 3 m below the ceiling, through the mirror's reflectance (Radiance's
+ * virtual source, -dr). The point is at x = 3, where the lamp (|x| < 0.5)
+ * does not stand in the way; an opaque strip can hide half the image on
+ * either leg of the way (before the mirror, or between it and the lamp). */
+static const char *lamp_over_mirror =
+    "void plastic paint 0 0 5 .5 .5 .5 0 0\n"
+    "void mirror silver 0 0 3 .9 .9 .9\n"
+    "void light lamp 0 0 3 10 10 10\n"
+    "lamp polygon panel 0 0 12 -.5 -.5 1 -.5 .5 1 .5 .5 1 .5 -.5 1\n"
+    "silver polygon floor 0 0 12 -10 -10 0 10 -10 0 10 10 0 -10 10 0\n"
+    "paint polygon ceiling 0 0 12 -10 -10 2 -10 10 2 10 10 2 10 -10 2\n";
+
+/* Irradiance at the ceiling point (3, 0, 2) from the lamp's image, for the
+ * part of it at x in [x0, 0.5]: differences of corner terms 3 m away. */
+static double image_irradiance(double x0)
+{
+    return 2 * (corner_irradiance(10, 3 - x0, 0.5, 3) - corner_irradiance(10, 2.5, 0.5, 3));
+}
+
+static double ceiling_point(const char *extra, int relays, int *status)
+{
+    char text[2048];
+    snprintf(text, sizeof text, "%s%s", lamp_over_mirror, extra);
+    icg_scene *scene;
+    icg_error err;
+    if ((*status = fixture_load(text, &scene, &err)) != ICG_OK)
+        return 0;
+    icg_render_options opt;
+    icg_render_options_default(&opt);
+    opt.direct_relays = relays;
+    double vp[3] = {3, -0.2, 1.8}, vd[3] = {0, 1, 1}; /* at 45 degrees onto (3, 0, 2) */
+    double m = render_view(scene, vp, vd, 0.2, 4, &opt);
+    icg_scene_free(scene);
+    return m;
+}
+
+static void a_lamp_in_a_planar_mirror_lights_as_a_virtual_source(void **state)
+{
+    (void)state;
+    int st;
+    double expect = 0.9 * 0.5 / M_PI * image_irradiance(-0.5);
+    assert_float_equal(ceiling_point("", 1, &st), expect, 0.01 * expect);
+    assert_int_equal(st, ICG_OK);
+    assert_float_equal(ceiling_point("", 0, &st), 0, 1e-9); /* -dr 0: no virtual sources, as in Radiance */
+    /* the mirror turned over: its back does not relay */
+    const char *flipped = "void plastic paint 0 0 5 .5 .5 .5 0 0\n"
+                          "void mirror silver 0 0 3 .9 .9 .9\n"
+                          "void light lamp 0 0 3 10 10 10\n"
+                          "lamp polygon panel 0 0 12 -.5 -.5 1 -.5 .5 1 .5 .5 1 .5 -.5 1\n"
+                          "silver polygon floor 0 0 12 -10 -10 0 -10 10 0 10 10 0 10 -10 0\n"
+                          "paint polygon ceiling 0 0 12 -10 -10 2 -10 10 2 10 10 2 10 -10 2\n";
+    icg_scene *scene;
+    icg_error err;
+    assert_int_equal(fixture_load(flipped, &scene, &err), ICG_OK);
+    icg_render_options opt;
+    icg_render_options_default(&opt);
+    double vp[3] = {3, -0.2, 1.8}, vd[3] = {0, 1, 1}; /* at 45 degrees onto (3, 0, 2) */
+    assert_float_equal(render_view(scene, vp, vd, 0.2, 4, &opt), 0, 1e-9);
+    icg_scene_free(scene);
+}
+
+static void a_virtual_source_is_shadowed_on_both_legs_of_its_way(void **state)
+{
+    (void)state;
+    int st;
+    double expect = 0.9 * 0.5 / M_PI * image_irradiance(0);
+    /* on the way down to the mirror: z = 1.5 at x 2.5 for the image's x = 0 */
+    double down = ceiling_point("void plastic strip 0 0 5 .5 .5 .5 0 0\n"
+                                "strip polygon s 0 0 12 2 -10 1.5 2 10 1.5 2.5 10 1.5 2.5 -10 1.5\n",
+                                1, &st);
+    assert_int_equal(st, ICG_OK);
+    assert_float_equal(down, expect, 0.01 * expect);
+    /* on the way up from the mirror to the lamp: z = 0.5 at x 0.5 */
+    double up = ceiling_point("void plastic strip 0 0 5 .5 .5 .5 0 0\n"
+                              "strip polygon s 0 0 12 -9 -10 .5 -9 10 .5 .5 10 .5 .5 -10 .5\n",
+                              1, &st);
+    assert_int_equal(st, ICG_OK);
+    assert_float_equal(up, expect, 0.01 * expect);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(a_lamp_half_hidden_gives_half_its_light_at_one_sample),
         cmocka_unit_test(a_point_in_a_penumbra_is_shaded_alike_from_two_views),
         cmocka_unit_test(glass_is_traced_both_ways_so_one_sample_has_no_noise),
+        cmocka_unit_test(a_lamp_in_a_planar_mirror_lights_as_a_virtual_source),
+        cmocka_unit_test(a_virtual_source_is_shadowed_on_both_legs_of_its_way),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
