@@ -38,8 +38,9 @@
 /* One piece of a light as the point sees it. */
 typedef struct {
     float dir[3], dist;   /* shadow ray */
-    float share;          /* cos_i / pdf / pieces: its part of the projected solid angle */
-    float spec;           /* rspec x Ward lobe x share */
+    float share;          /* |cos_i| / pdf / pieces: its part of the projected solid angle */
+    float spec;           /* rspec x Ward lobe x share (behind: the transmitted lobe's weight) */
+    bool back;            /* behind a surface that transmits: lights it through it */
     float tr[3];          /* transmittance found by its shadow ray */
     unsigned char state;  /* 0 not looked at, 1 geometry known, 2 traced */
 } piece;
@@ -226,34 +227,44 @@ static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_d
     float spot;
     if (!sample_piece(in, src, iu, iv, ju, jv, &ls, &spot))
         return;
-    float cos_i = dot3(ls.dir, sf->ns);
-    if (cos_i <= 0 || dot3(ls.dir, sf->ng) <= 0 || beyond_reach(in, src, &ls))
+    float cos_i = dot3(ls.dir, sf->ns), cos_g = dot3(ls.dir, sf->ng);
+    pc->back = cos_i < 0 && cos_g < 0 && sf->below;
+    if (!(cos_i > 0 && cos_g > 0) && !pc->back)
+        return;
+    if (beyond_reach(in, src, &ls))
         return;
     memcpy(pc->dir, ls.dir, sizeof pc->dir);
     pc->dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - in->offset;
     if (!(pc->dist > 0))
         return;
-    pc->share = cos_i * ls.solid_angle * src->inv_pieces * spot;
-    if (sf->glossy)
+    float omega = ls.solid_angle * src->inv_pieces * spot;
+    pc->share = fabsf(cos_i) * omega;
+    if (pc->back && sf->talpha2 > 0) {
+        /* Radiance's transmitted lobe (normal.c, dirnorm): a Gaussian about
+         * the straight-through direction, widened by the piece's size */
+        float a = sf->talpha2 + omega / PI_F, cos_o = fmaxf(dot3(sf->wo, sf->ns), 1e-3f);
+        pc->spec = expf((-2 * dot3(sf->wo, ls.dir) - 2) / a) / (PI_F * a) * omega * sqrtf(-cos_i / cos_o);
+    } else if (!pc->back && sf->glossy) {
         pc->spec = sf->rspec * icg_lobe_value(sf->lobe, sf->wo, ls.dir) * pc->share;
+    }
     if (sf->fresnel_diffuse) /* only the diffuse part uses the share from here on */
-        pc->share *= 1 - icg_fresnel_estimate(cos_i);
+        pc->share *= 1 - icg_fresnel_estimate(fabsf(cos_i));
 }
 
 /* The shadow rays of pieces pcs[idx[0..n)] whose geometry is known, 16 at
  * a time: they leave one point for one light, so Embree traverses them
  * together. In a scene with glass a blocked ray is followed through it. */
-static void trace_pieces(const icg_integrator *in, icg_path *path, const source *src, const float above[3],
-                         piece *pcs, const int *idx, int n)
+static void trace_pieces(const icg_integrator *in, icg_path *path, const source *src, const icg_surface *sf,
+                         const float above[3], piece *pcs, const int *idx, int n)
 {
-    if (src->virt) { /* folded back through mirrors: one at a time */
+    if (src->virt || sf->below) { /* folded back through mirrors, or from either side: one at a time */
         for (int i = 0; i < n; i++) {
             piece *pc = &pcs[idx[i]];
             if (pc->state != 1)
                 continue;
             pc->state = 2;
             if (pc->share > 0 || pc->spec > 0)
-                icg_virtual_transmittance(in, path, src->virt, 0, above, pc->dir, pc->dist, pc->tr);
+                source_shadow(in, path, src, pc->back ? sf->below : above, pc->dir, pc->dist, pc->tr);
             else
                 pc->tr[0] = pc->tr[1] = pc->tr[2] = 0;
         }
@@ -377,9 +388,10 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
         piece_geometry(in, path, q, src, sf, 0, 0, pc);
         if (!(pc->share > 0) && !(pc->spec > 0))
             return;
-        source_shadow(in, path, src, above, pc->dir, pc->dist, pc->tr);
+        source_shadow(in, path, src, pc->back ? sf->below : above, pc->dir, pc->dist, pc->tr);
+        const float *diffuse = pc->back ? sf->tdiffuse : sf->diffuse, *spec = pc->back ? sf->tspec_color : sf->spec_color;
         for (int k = 0; k < 3; k++)
-            out[k] += radiance[k] * pc->tr[k] * (sf->diffuse[k] / PI_F * pc->share + sf->spec_color[k] * pc->spec);
+            out[k] += radiance[k] * pc->tr[k] * (diffuse[k] / PI_F * pc->share + spec[k] * pc->spec);
         return;
     }
     for (int i = 0; i < n; i++)
@@ -395,12 +407,12 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
             coarse[nc++] = p;
             piece_geometry(in, path, q, src, sf, iu, iv, &pcs[p]);
         }
-    trace_pieces(in, path, src, above, pcs, coarse, nc);
+    trace_pieces(in, path, src, sf, above, pcs, coarse, nc);
     bool blocked = false;
     float vis[3] = {1, 1, 1};
     /* the corners only at camera quality: elsewhere a missed sliver is
      * averaged away with the hundreds of rays of a cache record */
-    bool agreed = nc < n && in->opt->coarse_shadows && coarse_agree(pcs, coarse, nc, &blocked, vis) &&
+    bool agreed = !sf->below && nc < n && in->opt->coarse_shadows && coarse_agree(pcs, coarse, nc, &blocked, vis) &&
                   (!q->fine || corners_agree(in, path, src, above, sf, blocked));
     if (agreed && blocked)
         return;
@@ -413,35 +425,40 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
             rest[nr++] = p;
         }
     if (!agreed)
-        trace_pieces(in, path, src, above, pcs, rest, nr);
-    double share = 0, seen[3] = {0, 0, 0}, spec[3] = {0, 0, 0};
+        trace_pieces(in, path, src, sf, above, pcs, rest, nr);
+    /* front, and behind a surface that transmits */
+    double share = 0, seen[2][3] = {{0, 0, 0}, {0, 0, 0}}, spec[2][3] = {{0, 0, 0}, {0, 0, 0}};
     for (int p = 0; p < n; p++) {
         piece *pc = &pcs[p];
         if (pc->state == 0)
             continue;
         const float *tr = pc->state == 2 && !agreed ? pc->tr : vis;
-        share += pc->share;
+        if (!pc->back)
+            share += pc->share;
         for (int k = 0; k < 3; k++) {
-            seen[k] += (double)pc->share * tr[k];
-            spec[k] += (double)pc->spec * tr[k];
+            seen[pc->back][k] += (double)pc->share * tr[k];
+            spec[pc->back][k] += (double)pc->spec * tr[k];
         }
     }
     for (int k = 0; k < 3; k++) {
         /* the closed form times the visible fraction, or the pieces' own sum */
-        double diffuse_psa = src->exact ? (agreed ? src->psa * vis[k] : (share > 0 ? src->psa * seen[k] / share : 0))
-                                        : seen[k];
-        out[k] += radiance[k] * (float)(sf->diffuse[k] / PI_F * diffuse_psa + sf->spec_color[k] * spec[k]);
+        double diffuse_psa = src->exact ? (agreed ? src->psa * vis[k] : (share > 0 ? src->psa * seen[0][k] / share : 0))
+                                        : seen[0][k];
+        out[k] += radiance[k] * (float)(sf->diffuse[k] / PI_F * diffuse_psa + sf->spec_color[k] * spec[0][k]);
+        if (sf->below)
+            out[k] += radiance[k] * (float)(sf->tdiffuse[k] / PI_F * seen[1][k] + sf->tspec_color[k] * spec[1][k]);
     }
 }
 
 /* The light's share of the projected solid angle from a look at a few
  * points: its centre, or 2 x 2 piece centres when the centre is below the
  * horizon. Glossy: also the lobe's. Enough to rank a light. */
-static double probe(const icg_integrator *in, const source *src, const icg_surface *sf, double *lobe)
+static double probe(const icg_integrator *in, const source *src, const icg_surface *sf, double *lobe,
+                    double *behind)
 {
     double share = 0;
-    *lobe = 0;
-    for (int side = 1; side <= 2 && !(share > 0); side++)
+    *lobe = *behind = 0;
+    for (int side = 1; side <= 2 && !(share > 0) && !(*behind > 0); side++)
         for (int i = 0; i < side * side; i++) {
             source cut = *src;
             cut.ku = cut.kv = side;
@@ -450,6 +467,8 @@ static double probe(const icg_integrator *in, const source *src, const icg_surfa
             if (!sample_piece(in, &cut, i % side, i / side, 0.5f, 0.5f, &ls, &spot))
                 continue;
             float cos_i = dot3(ls.dir, sf->ns);
+            if (cos_i < 0 && sf->below)
+                *behind += -cos_i * ls.solid_angle * spot / (side * side);
             if (cos_i <= 0)
                 continue;
             double s = cos_i * ls.solid_angle * spot / (side * side);
@@ -500,19 +519,20 @@ static bool source_setup(const icg_integrator *in, const icg_direct_query *q, in
      * light, nor for a glow's radius (within which alone it lights, piece
      * by piece as Radiance tests each sample's distance: source.c, SPROX) or
      * a spotlight's cone cutting through it */
-    src->exact = q->fine && !sf->fresnel_diffuse && src->emitter->type != ICG_MAT_GLOW && !src->emitter->spot &&
+    src->exact = q->fine && !sf->fresnel_diffuse && !sf->below && src->emitter->type != ICG_MAT_GLOW && !src->emitter->spot &&
                  icg_light_projected_solid_angle(in->scene, light, src->from, ns, &src->psa);
     if (!ranked)
         return !src->exact || src->psa > 0 || sf->glossy;
-    double lobe = 0, share = !src->exact || sf->glossy ? probe(in, src, sf, &lobe) : 0;
+    double lobe = 0, behind = 0, share = !src->exact || sf->glossy ? probe(in, src, sf, &lobe, &behind) : 0;
     if (!src->exact)
         src->psa = share;
-    if (!(src->psa > 0) && !(lobe > 0))
+    if (!(src->psa > 0) && !(lobe > 0) && !(behind > 0))
         return false;
     const float *radiance = src->emitter->color, *relayed = src->virt ? src->virt->color : NULL;
     for (int k = 0; k < 3; k++)
         src->potential[k] = radiance[k] * (relayed ? relayed[k] : 1) *
-                            (float)(sf->diffuse[k] / PI_F * src->psa + sf->spec_color[k] * lobe);
+                            (float)(sf->diffuse[k] / PI_F * src->psa + sf->spec_color[k] * lobe +
+                                    (sf->below ? (sf->tdiffuse[k] + sf->tspec_color[k]) / PI_F * behind : 0));
     src->brightness = icg_luminance_f(src->potential);
     return src->brightness > 0;
 }

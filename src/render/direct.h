@@ -21,6 +21,11 @@ typedef struct {
     bool fresnel_diffuse;         /* smooth and specular (Radiance's SP_PURE with rspec >= FRESTHRESH):
                                      the diffuse part of each light sample loses what Fresnel
                                      reflection at its incidence takes, 1 - fresne(cos_i) */
+    /* a surface that transmits (trans): lights behind it shine through */
+    const float *below;           /* the point lifted to the back side, or NULL: nothing goes through */
+    const float *tdiffuse;        /* diffuse transmittance, RGB */
+    const float *tspec_color;     /* colour of the rough transmitted lobe */
+    float talpha2;                /* its roughness squared (0: none, straight through only) */
 } icg_surface;
 
 /* How finely and how randomly. Camera quality (`fine`) is for points the
@@ -52,6 +57,8 @@ void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, const fl
 /* Whether a shadow ray passes the surface it hit (glass, an illum whose
  * alternate is glass or void); tr is multiplied by what gets through. */
 bool icg_see_through(const icg_integrator *in, const icg_hit *hit, const float dir[3], float tr[3]);
+/* Whether shadow rays pass a `trans` (smooth, with a straight-through part). */
+bool icg_trans_passes_shadows(const icg_material *m);
 
 /* Virtual sources (virtual.c). icg_virtuals_build makes every light's
  * images in the scene's planar mirrors, up to opt->direct_relays mirrors

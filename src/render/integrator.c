@@ -12,10 +12,11 @@
 
 #define PI_F 3.14159265358979f
 
-/* A specular branch (mirror, glass, smooth plastic) whose weight in the
- * pixel falls below this is not traced: a fixed rule, so the same branches
- * are cut in every frame. Diffuse bounces are never cut (-ab is exact). */
-#define MIN_BRANCH_WEIGHT 1e-3f
+/* A specular branch (mirror, glass, smooth plastic, trans) whose weight in
+ * the pixel falls below -lw is not traced: a fixed rule, so the same
+ * branches are cut in every frame. Diffuse bounces are never cut (-ab is
+ * exact), unlike Radiance's, whose -lw cuts them too. */
+#define MIN_BRANCH_WEIGHT (in->opt->min_weight)
 
 /* Seed salts: which decision a point's stream is for. */
 enum { SALT_CAMERA = 1, SALT_RECORD = 2 };
@@ -43,7 +44,8 @@ void icg_integrator_init(icg_integrator *in, const icg_scene *scene, const icg_r
     int count;
     in->materials = icg_scene_materials(scene, &count);
     for (int i = 0; i < count; i++)
-        in->has_see_through |= in->materials[i].type == ICG_MAT_GLASS || in->materials[i].type == ICG_MAT_ILLUM;
+        in->has_see_through |= in->materials[i].type == ICG_MAT_GLASS || in->materials[i].type == ICG_MAT_ILLUM ||
+                               icg_trans_passes_shadows(&in->materials[i]);
     in->lights = icg_scene_lights(scene, &in->light_count);
     in->mirrors = icg_scene_mirrors(scene, &in->mirror_count);
     in->cache = opt->cache;
@@ -58,7 +60,10 @@ void icg_integrator_init(icg_integrator *in, const icg_scene *scene, const icg_r
 /* What a ray carries down the path. */
 typedef struct {
     int bounces;          /* diffuse bounces left (-ab) */
-    int spec_depth;       /* specular events so far (-lr) */
+    int reflections;      /* reflections so far, -lr's count as Radiance keeps it (ray.h, RAYREFL):
+                             mirror, specular and diffuse reflections; what goes through a surface
+                             is free */
+    int depth;            /* every event so far, against a path that never ends */
     bool count_emitters;  /* sampled emitters are seen: camera rays and the pure specular chains
                              that descend from them; once a path has made a diffuse bounce or a
                              rough-lobe sample, never again (Radiance's badcomponent(): their
@@ -87,10 +92,16 @@ static void trace_for_record(void *user, const float org[3], const float dir[3],
     trace(rt->in, rt->path, rt->above, dir, &rt->child, radiance, distance);
 }
 
-static ray_state specular_child(const ray_state *st, float coefficient, bool see_emitters)
+/* The most events of any kind along a path: transmissions do not count for
+ * -lr, and a straight line meets finitely many surfaces, but a scene may
+ * be built so that it does not end. */
+#define MAX_DEPTH 100
+
+static ray_state specular_child(const ray_state *st, float coefficient, bool see_emitters, bool reflects)
 {
     ray_state c = *st;
-    c.spec_depth++;
+    c.reflections += reflects;
+    c.depth++;
     c.count_emitters = see_emitters;
     c.weight *= coefficient;
     return c;
@@ -102,7 +113,7 @@ static ray_state specular_child(const ray_state *st, float coefficient, bool see
 static void shade_mirror(const icg_integrator *in, icg_path *path, const float dir[3], const float ns[3],
                          const float above[3], const icg_material *m, const ray_state *st, float out[3])
 {
-    ray_state child = specular_child(st, icg_luminance_f(m->color), st->count_emitters);
+    ray_state child = specular_child(st, icg_luminance_f(m->color), st->count_emitters, true);
     if (!(child.weight >= MIN_BRANCH_WEIGHT))
         return;
     float r[3], tmp[3];
@@ -121,8 +132,8 @@ static void shade_glass(const icg_integrator *in, icg_path *path, const float di
 {
     float refl[3], trans[3], wo[3] = {-dir[0], -dir[1], -dir[2]}, tmp[3];
     icg_glass_coefficients(m, dot3(wo, ns), refl, trans);
-    ray_state reflected = specular_child(st, icg_luminance_f(refl), st->count_emitters);
-    if (reflected.weight >= MIN_BRANCH_WEIGHT) {
+    ray_state reflected = specular_child(st, icg_luminance_f(refl), st->count_emitters, true);
+    if (reflected.weight >= MIN_BRANCH_WEIGHT && st->reflections < in->opt->max_reflections) {
         float r[3];
         reflect(dir, ns, r);
         path->counts->specular++;
@@ -130,7 +141,7 @@ static void shade_glass(const icg_integrator *in, icg_path *path, const float di
         for (int k = 0; k < 3; k++)
             out[k] += refl[k] * tmp[k];
     }
-    ray_state through = specular_child(st, icg_luminance_f(trans), st->count_emitters);
+    ray_state through = specular_child(st, icg_luminance_f(trans), st->count_emitters, false);
     if (through.weight >= MIN_BRANCH_WEIGHT) {
         float below[3];
         offset_point(hit->pos, ng, -in->offset, below);
@@ -149,9 +160,12 @@ static void shade_indirect(const icg_integrator *in, icg_path *path, const icg_h
 {
     ray_state child = *st;
     child.bounces--;
+    child.reflections++; /* a diffuse reflection counts for -lr as well, as in Radiance */
+    child.depth++;
     child.count_emitters = child.fine = false;
     child.weight *= icg_luminance_f(diffuse);
-    if (st->bounces > 0 && in->cache && !path->failed) {
+    bool bounce = st->bounces > 0 && st->reflections < in->opt->max_reflections;
+    if (bounce && in->cache && !path->failed) {
         /* a new record's hemisphere rays are drawn from the record's own
          * point, so a record made in two frames is the same record */
         float irr[3];
@@ -167,7 +181,7 @@ static void shade_indirect(const icg_integrator *in, icg_path *path, const icg_h
         else
             for (int k = 0; k < 3; k++)
                 out[k] += diffuse[k] / PI_F * irr[k];
-    } else if (st->bounces > 0) {
+    } else if (bounce) {
         float u1 = icg_rng_float(&path->rng), u2 = icg_rng_float(&path->rng);
         float r = sqrtf(u1), phi = 2 * PI_F * u2, wi[3], tmp[3];
         icg_onb_to_world(ns, r * cosf(phi), r * sinf(phi), sqrtf(fmaxf(0, 1 - u1)), wi);
@@ -225,12 +239,34 @@ static void lobe_numbers(icg_path *path, const ray_state *st, int i, int g, int 
  * with weight 1 and the sum is over those taken, as if the albedo were 1
  * (brighter than the weighted rule by up to 10% for roughness 0.2 seen at
  * 60 degrees). */
+/* The transmitted lobe of `trans` (Radiance's gaussamp): the ray's own
+ * direction tilted by a Gaussian slope of variance alpha2 around the
+ * surface's normal frame; weight 1, false when it does not go through. */
+typedef struct {
+    const float *dir, *ns, *ng;
+    float alpha2;
+} through_lobe;
+
+static bool through_sample(const through_lobe *t, float u1, float u2, float wi[3])
+{
+    float d = u1 <= 1e-6f ? 1.0f : sqrtf(t->alpha2 * -logf(u1)), phi = 2 * PI_F * u2, tb[2][3];
+    icg_onb(t->ns, tb[0], tb[1]);
+    for (int k = 0; k < 3; k++)
+        wi[k] = t->dir[k] + d * (cosf(phi) * tb[0][k] + sinf(phi) * tb[1][k]);
+    float len = sqrtf(dot3(wi, wi));
+    if (!(len > 0))
+        return false;
+    for (int k = 0; k < 3; k++)
+        wi[k] /= len;
+    return dot3(wi, t->ng) < 0;
+}
+
 static void shade_glossy(const icg_integrator *in, icg_path *path, const float ng[3], const float wo[3],
                          const float above[3], const float spec_color[3], float rspec, const icg_lobe *lobe,
-                         const ray_state *st, float out[3])
+                         const through_lobe *through, const ray_state *st, float out[3])
 {
     int g = lobe_side(rspec, st->fine), n = g * g;
-    ray_state child = specular_child(st, rspec / (float)n, false);
+    ray_state child = specular_child(st, rspec / (float)n, false, !through);
     child.fine = false;
     if (!(child.weight >= MIN_BRANCH_WEIGHT / (float)n))
         return;
@@ -244,8 +280,11 @@ static void shade_glossy(const icg_integrator *in, icg_path *path, const float n
             lobe_numbers(path, st, i, g, trial, &u1, &u2);
             if (ss < 1) /* a narrower lobe, Radiance's -ss below 1 */
                 u1 = 1 - ss * u1;
-            float w = icg_lobe_sample(lobe, wo, u1, u2, wi);
-            if (!(w > 0) || dot3(wi, ng) <= 0)
+            /* the transmitted lobe has no weight: Radiance averages over the
+                 * samples asked for (-ss above 1.5) or those taken */
+            float w = 1;
+            if (through ? !through_sample(through, u1, u2, wi)
+                        : (!((w = icg_lobe_sample(lobe, wo, u1, u2, wi)) > 0) || dot3(wi, ng) <= 0))
                 continue;
             float tmp[3];
             path->counts->specular++;
@@ -258,13 +297,33 @@ static void shade_glossy(const icg_integrator *in, icg_path *path, const float n
             break;
         }
     }
-    /* weighted: the mean over every draw; one-sample rule: over those taken */
-    int over = weighted ? draws : taken;
+    /* weighted: the mean over every draw (through: every sample asked for);
+     * one-sample rule: over those taken */
+    int over = weighted ? (through ? n : draws) : taken;
     for (int k = 0; over > 0 && k < 3; k++)
         out[k] += rspec * spec_color[k] * sum[k] / (float)over;
 }
 
-/* plastic and metal (Radiance normal.c) */
+/* The straight-through ray of a smooth `trans`, from the back of the
+ * surface: a pure specular event, so it sees what the ray before it saw. */
+static void shade_straight_through(const icg_integrator *in, icg_path *path, const float dir[3],
+                                   const float below[3], const float coef[3], const ray_state *st, float out[3])
+{
+    ray_state child = specular_child(st, icg_luminance_f(coef), st->count_emitters, false);
+    if (!(child.weight >= MIN_BRANCH_WEIGHT))
+        return;
+    float tmp[3];
+    path->counts->specular++;
+    trace(in, path, below, dir, &child, tmp, NULL);
+    for (int k = 0; k < 3; k++)
+        out[k] += coef[k] * tmp[k];
+}
+
+/* plastic, metal and trans (Radiance normal.c): a diffuse part, a
+ * specular part (a mirror direction when smooth, else a lobe), and for
+ * trans what goes through: diffusely (light and indirect light from the
+ * back) and straight on (a ray when smooth, else a lobe about the ray's
+ * direction). */
 static void shade_normal(const icg_integrator *in, icg_path *path, const float dir[3], const icg_hit *hit,
                          const float ng[3], const float ns[3], const float above[3], const icg_material *m,
                          const ray_state *st, float out[3])
@@ -283,31 +342,57 @@ static void shade_normal(const icg_integrator *in, icg_path *path, const float d
         for (int k = 0; k < 3; k++)
             spec_color[k] = spec_color[k] * (1 - fest) + fest;
     }
-    for (int k = 0; k < 3; k++)
-        diffuse[k] = m->color[k] * (1 - rspec);
-    bool glossy = !pure && rspec > 1e-6f;
+    /* trans: of what is not reflected specularly, `transmissivity` goes
+     * through, `trans_specular` of that straight on */
+    float trans = m->type == ICG_MAT_TRANS ? m->transmissivity * (1 - rspec) : 0;
+    float tspec = trans * m->trans_specular, tdiff = trans - tspec;
+    float tdiffuse[3], tspec_color[3], below[3];
+    for (int k = 0; k < 3; k++) {
+        diffuse[k] = m->color[k] * (1 - trans - rspec);
+        tdiffuse[k] = m->color[k] * tdiff;
+        tspec_color[k] = m->color[k] * tspec;
+    }
+    offset_point(hit->pos, ng, -in->offset, below);
+    bool glossy = !pure && rspec > 1e-6f, rough_through = !pure && tspec > 1e-6f;
     icg_lobe lobe;
     if (glossy)
         icg_lobe_setup(&lobe, ns, m->aniso ? m->orient : NULL, m->roughness,
                        m->aniso ? m->roughness_v : m->roughness);
     if (in->light_count > 0) {
-        icg_surface sf = {ns, ng, wo, diffuse, spec_color, rspec, glossy ? &lobe : NULL, glossy, fresnel};
+        bool lit_through = tdiff > 1e-6f || rough_through;
+        icg_surface sf = {ns, ng, wo, diffuse, spec_color, rspec, glossy ? &lobe : NULL, glossy, fresnel,
+                          lit_through ? below : NULL, tdiffuse, tspec_color,
+                          rough_through ? m->roughness * m->roughness : 0};
         icg_direct_query q = {st->fine, path->pattern, st->weight};
         icg_direct_light(in, path, above, &sf, &q, out);
     }
     /* Radiance's -st: a faint rough lobe is not sampled; its reflection is
-     * taken with the diffuse part's indirect light (normal.c, SP_RBLT) */
+     * taken with the diffuse part's indirect light (normal.c, SP_RBLT), and
+     * a faint transmitted lobe with the indirect light from the back (SP_TBLT) */
     bool sampled = glossy && rspec > in->opt->spec_threshold;
-    float ambient[3];
-    for (int k = 0; k < 3; k++)
+    bool sampled_through = rough_through && tspec > in->opt->spec_threshold;
+    float ambient[3], ambient_back[3];
+    for (int k = 0; k < 3; k++) {
         ambient[k] = diffuse[k] + (glossy && !sampled ? rspec * spec_color[k] : 0);
+        ambient_back[k] = rough_through && !sampled_through ? m->color[k] * trans : tdiffuse[k];
+    }
     if (icg_luminance_f(diffuse) > 0)
         shade_indirect(in, path, hit, ng, ns, above, ambient, st, out);
-    if (rspec > 1e-6f && st->spec_depth < in->opt->max_reflections) {
+    if (icg_luminance_f(ambient_back) > 0) { /* the indirect light from the back */
+        float bg[3] = {-ng[0], -ng[1], -ng[2]}, bs[3] = {-ns[0], -ns[1], -ns[2]};
+        shade_indirect(in, path, hit, bg, bs, below, ambient_back, st, out);
+    }
+    if (tspec > 1e-6f && pure) {
+        shade_straight_through(in, path, dir, below, tspec_color, st, out);
+    } else if (sampled_through) {
+        through_lobe t = {dir, ns, ng, m->roughness * m->roughness};
+        shade_glossy(in, path, ng, wo, below, m->color, tspec, NULL, &t, st, out);
+    }
+    if (rspec > 1e-6f && st->reflections < in->opt->max_reflections) {
         if (sampled) {
-            shade_glossy(in, path, ng, wo, above, spec_color, rspec, &lobe, st, out);
+            shade_glossy(in, path, ng, wo, above, spec_color, rspec, &lobe, NULL, st, out);
         } else if (!glossy) { /* a faint rough lobe was taken with the indirect light above */
-            ray_state child = specular_child(st, rspec, st->count_emitters);
+            ray_state child = specular_child(st, rspec, st->count_emitters, true);
             float wi[3], tmp[3];
             reflect(dir, ns, wi);
             if (child.weight >= MIN_BRANCH_WEIGHT && dot3(wi, ng) > 0) {
@@ -372,13 +457,13 @@ static void shade(const icg_integrator *in, icg_path *path, const float dir[3], 
     }
     float above[3];
     offset_point(hit->pos, ng, in->offset, above);
-    bool may_reflect = st->spec_depth < in->opt->max_reflections;
+    if (st->depth >= MAX_DEPTH)
+        return;
     if (m->type == ICG_MAT_MIRROR) {
-        if (may_reflect)
+        if (st->reflections < in->opt->max_reflections)
             shade_mirror(in, path, dir, ns, above, m, st, out);
     } else if (m->type == ICG_MAT_GLASS) {
-        if (may_reflect)
-            shade_glass(in, path, dir, hit, ng, ns, above, m, st, out);
+        shade_glass(in, path, dir, hit, ng, ns, above, m, st, out);
     } else {
         shade_normal(in, path, dir, hit, ng, ns, above, m, st, out);
     }
@@ -412,7 +497,7 @@ void icg_integrator_camera(const icg_integrator *in, icg_path *path, const float
     }
     /* what is random below the camera hit follows from the point it hit */
     icg_rng_seed_point(&path->rng, hit->pos, ((uint64_t)path->pattern << 8) ^ SALT_CAMERA);
-    ray_state st = {in->opt->ambient_bounces, 0, true, true, 1.0f};
+    ray_state st = {.bounces = in->opt->ambient_bounces, .count_emitters = true, .fine = true, .weight = 1.0f};
     shade(in, path, dir, hit, &st, radiance);
     if (first) {
         const icg_material *m = &in->materials[hit->material];
@@ -421,8 +506,8 @@ void icg_integrator_camera(const icg_integrator *in, icg_path *path, const float
         for (int k = 0; k < 3; k++) {
             first->normal[k] = sign * hit->shading_normal[k];
             float a = m->color[k];
-            if (m->type == ICG_MAT_PLASTIC || m->type == ICG_MAT_METAL)
-                a *= 1 - m->specularity;
+            if (m->type == ICG_MAT_PLASTIC || m->type == ICG_MAT_METAL || m->type == ICG_MAT_TRANS)
+                a *= (1 - m->specularity) * (m->type == ICG_MAT_TRANS ? 1 - m->transmissivity : 1);
             first->albedo[k] = fminf(a, 1.0f);
         }
     }

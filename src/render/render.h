@@ -61,7 +61,9 @@ enum { ICG_AOV_DEPTH = 1, ICG_AOV_NORMAL = 2, ICG_AOV_ALBEDO = 4 };
 typedef struct {
     int ambient_bounces;        /* -ab: diffuse bounces computed, exactly */
     float ambient_value[3];     /* -av: added where the bounces run out */
-    int max_reflections;        /* -lr: specular events along a path */
+    int max_reflections;        /* -lr: reflections along a path (mirror, specular, diffuse), as Radiance
+                                   counts them: what goes through a surface is free */
+    float min_weight;           /* -lw: specular branches weighing less in the pixel are not traced */
     float spec_threshold;       /* -st: a rough lobe of specularity at most this is not sampled: its
                                    reflection is taken with the diffuse part's indirect light */
     float spec_jitter;          /* -ss: Radiance's specular sampling of rough lobes: above 1.5 the

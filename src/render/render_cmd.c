@@ -49,7 +49,8 @@ static const option_info options[] = {
     {"--cache-in", NULL, 1, "FILE.icc", "read-only base cache; new records stay in memory (pass 2 of the pipeline)", 0},
     {"--cache-out", NULL, 1, "FILE.icc", "write the cache (base and new records) at the end", 0},
     {"-av", "--ambient-value", 3, "R G B", "radiance added where the bounces run out (Radiance -av, default 0)", 0},
-    {"-lr", "--max-reflections", 1, "N", "specular events along a path (Radiance -lr, default 8)", 0},
+    {"-lr", "--max-reflections", 1, "N", "reflections along a path: mirror, specular and diffuse; transmissions are free (Radiance -lr, default 8)", 0},
+    {"-lw", "--min-weight", 1, "W", "specular branches (mirror, glass, smooth plastic, trans) weighing less than W in the pixel are not traced; diffuse bounces never are (Radiance -lw; default 1e-3)", 0},
     {"-st", "--specular-threshold", 1, "F", "rough lobes of specularity at most F are not sampled: their reflection joins the diffuse part's indirect light (Radiance -st, default 0.15; 0 samples every lobe)", 0},
     {"-ss", "--specular-sampling", 1, "F", "rough lobes: above 1.5 weighted samples, else Radiance's one-sample rule (weight 1, redrawn below the horizon); below 1 the spread scaled by F (Radiance -ss, default 1)", 0},
     {"--spp", "--samples", 1, "N", "jittered samples per pixel (stratified when a square; default 1)", 0},
@@ -198,6 +199,10 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
                 return bad_value(err, n, argv[1 + k], "a non-negative radiance");
             a->render.ambient_value[k] = (float)dv;
         }
+    } else if (!strcmp(n, "-lw")) {
+        if (!icg_parse_double(v, &dv) || dv < 0 || dv >= 1)
+            return bad_value(err, n, v, "a weight in [0, 1)");
+        a->render.min_weight = (float)dv;
     } else if (!strcmp(n, "-lr")) {
         if (!icg_parse_long(v, 0, 1000, &iv))
             return bad_value(err, n, v, "a reflection count from 0 to 1000");

@@ -43,6 +43,7 @@ void icg_render_options_default(icg_render_options *opt)
     memset(opt, 0, sizeof *opt);
     opt->ambient_bounces = 0;
     opt->max_reflections = 8;
+    opt->min_weight = 1e-3f;
     opt->spec_jitter = 1.0f;
     opt->spec_threshold = 0.15f;
     opt->samples_per_pixel = 1;

@@ -81,11 +81,29 @@ bool icg_virtual_reaches(const icg_integrator *in, const icg_virtual *v, const f
 
 /* Whether a shadow ray may pass the surface `h` (glass, an illum with a
  * see-through alternate); tr takes its transmittance. */
+bool icg_trans_passes_shadows(const icg_material *m)
+{
+    return m->type == ICG_MAT_TRANS && m->roughness <= 1e-6f && m->transmissivity > 0 && m->trans_specular > 0;
+}
+
 bool icg_see_through(const icg_integrator *in, const icg_hit *h, const float dir[3], float tr[3])
 {
     const icg_material *m = &in->materials[h->material];
     if (m->type == ICG_MAT_ILLUM) /* another light's illum: its alternate material, or nothing */
         m = m->alternate >= 0 ? &in->materials[m->alternate] : NULL;
+    if (m && m->type == ICG_MAT_TRANS) {
+        /* Radiance lets shadow rays through a smooth trans only, with what
+         * goes straight through at their incidence (normal.c) */
+        if (!icg_trans_passes_shadows(m))
+            return false;
+        float rspec = m->specularity;
+        if (rspec >= ICG_FRESNEL_THRESHOLD)
+            rspec += icg_fresnel_estimate(fmaxf(fabsf(dot3(dir, h->geo_normal)), 1e-3f)) * (1 - rspec);
+        float tspec = m->transmissivity * (1 - rspec) * m->trans_specular;
+        for (int k = 0; k < 3; k++)
+            tr[k] *= m->color[k] * tspec;
+        return true;
+    }
     if (m && m->type != ICG_MAT_GLASS)
         return false;
     float refl[3], t[3] = {1, 1, 1};

@@ -73,6 +73,22 @@ static icg_status add_material(icg_scene *s, const where *w, int nstr, const cha
         m.type = t[0] == 'p' ? ICG_MAT_PLASTIC : ICG_MAT_METAL;
         m.specularity = (float)r[3];
         m.roughness = (float)r[4];
+    } else if (!strcmp(t, "trans")) {
+        /* Radiance's translucent plastic: r g b spec rough trans tspec */
+        if ((st = check_counts(w, nstr, nint, nreal, 7, err)) || (st = check_reflector(w, r, err)))
+            return st;
+        if (r[4] < 0)
+            return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "roughness must not be negative, got %g",
+                                 WHERE_ARGS(w), r[4]);
+        for (int k = 5; k < 7; k++)
+            if (!(r[k] >= 0 && r[k] <= 1))
+                return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "%s must be in [0, 1], got %g", WHERE_ARGS(w),
+                                     k == 5 ? "transmissivity" : "transmitted specularity", r[k]);
+        m.type = ICG_MAT_TRANS;
+        m.specularity = (float)r[3];
+        m.roughness = (float)r[4];
+        m.transmissivity = (float)r[5];
+        m.trans_specular = (float)r[6];
     } else if (!strcmp(t, "plastic2") || !strcmp(t, "metal2")) {
         /* Radiance's anisotropic lobes: 4 strings, the orientation vector's
          * three expressions and a function file, then r g b spec urough vrough */
@@ -346,13 +362,13 @@ static int is_one_of(const char *t, const char *const *list)
     return 0;
 }
 
-static const char *const material_types[] = {"plastic", "metal", "plastic2", "metal2", "mirror", "glass", "light",
-                                             "glow", "spotlight", "illum", NULL};
+static const char *const material_types[] = {"plastic", "metal", "plastic2", "metal2", "trans", "mirror", "glass",
+                                             "light", "glow", "spotlight", "illum", NULL};
 static const char *const surface_types[] = {"polygon", "sphere", "bubble", "ring", "cylinder", "tube",
                                             "cone", "cup", "source", "mesh", NULL};
 /* Radiance types icgrid knows of but does not render: a clearer message than "unknown". */
 static const char *const unsupported_types[] = {
-    "trans", "trans2", "dielectric", "interface", "plasfunc", "metfunc",
+    "trans2", "dielectric", "interface", "plasfunc", "metfunc",
     "transfunc", "plasdata", "metdata", "transdata", "BRTDfunc", "BSDF", "aBSDF",
     "prism1", "prism2", "mist", "antimatter", "texfunc", "texdata", "colorfunc", "brightfunc",
     "colordata", "colorpict", "brightdata", "colortext", "brighttext", "mixfunc", "mixdata",

@@ -12,6 +12,7 @@
 typedef enum {
     ICG_MAT_PLASTIC, /* diffuse colour*(1-spec) plus white Ward specular lobe */
     ICG_MAT_METAL,   /* as plastic, but the specular lobe takes the colour */
+    ICG_MAT_TRANS,   /* Radiance's trans: plastic that also transmits, diffusely and straight through */
     ICG_MAT_MIRROR,  /* perfect specular reflection scaled by colour */
     ICG_MAT_GLASS,   /* thin pane: Fresnel reflection and straight transmission */
     ICG_MAT_LIGHT,   /* emits radiance `color` on the front side; sampled as a light */
@@ -29,6 +30,8 @@ typedef struct {
                             plastic2, metal2: along the orientation vector */
     bool aniso;          /* plastic2, metal2: an anisotropic lobe */
     float roughness_v;   /* plastic2, metal2: the roughness across the orientation vector */
+    float transmissivity; /* trans: the fraction of what is not reflected specularly that goes through */
+    float trans_specular; /* trans: the fraction of what goes through that goes straight (or in a lobe) */
     float orient[3];     /* plastic2, metal2: the orientation vector (turned by the xform it was read under) */
     float ior;           /* glass: refractive index (1.52 unless given) */
     float glow_radius;   /* glow (Radiance's maxrad): > 0 a light source for points within this distance

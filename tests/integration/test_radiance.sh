@@ -6,7 +6,8 @@
 # mirror sphere, a gold sphere and a window pane (Radiance's visibility rules:
 # no fireflies, every pixel within 2 x rpict's brightest), and the three kinds
 # of glow (radius positive, zero, negative), spotlights, and a window with an
-# illum, and a room lit by the sun through a mirror light shelf. Then the
+# illum, a room lit by the sun through a mirror light shelf, and a room lit
+# through a partition of trans panels (diffuse, clear, frosted). Then the
 # light of virtual sources alone (-dr 1 less -dr 0, at -ab 0): a planar
 # mirror's images of the sun and a lamp, with their shadows, within 3% of
 # rpict's. Prints the table.
@@ -31,6 +32,7 @@ cases=(
     "scenes/checks/spot.rad scenes/checks/spot.vf 1 256 256"
     "scenes/checks/illum.rad scenes/checks/illum.vf 1 256 256"
     "scenes/checks/lightshelf.rad scenes/checks/lightshelf.vf 1 256 256"
+    "scenes/checks/trans.rad scenes/checks/trans.vf 1 256 256"
 )
 for c in "${cases[@]}"; do
     read -r scene view ab ad spp <<<"$c"
