@@ -10,9 +10,11 @@ echo "== Radiance 6.0 comparison (rpict -aa 0 -lw 0 vs icgrid -aa 0), 64x64 =="
 ICGRID=${ICGRID:-$PWD/bin/icgrid} TOOLS=${TOOLS:-$PWD/$BUILD/tools} RADIANCE_SIZE=64 \
     tests/integration/test_radiance.sh
 echo
-echo "== materials against rpict, by angle band over spheres, at 8 x 128 pixels =="
+echo "== materials against rpict, by angle band over spheres, at 8 x 128 pixels (-ab 1: 8 x 96) =="
 ICGRID=${ICGRID:-$PWD/bin/icgrid} TOOLS=${TOOLS:-$PWD/$BUILD/tools} GLOSS_SIZE=128 \
     tests/integration/test_radiance_gloss.sh
+ICGRID=${ICGRID:-$PWD/bin/icgrid} TOOLS=${TOOLS:-$PWD/$BUILD/tools} GLOSS_SIZE=96 \
+    tests/integration/test_radiance_ab1.sh
 echo
 echo "== bench/icache_micro: the cache with 10^6 records =="
 "$BUILD/bench/icache_micro"

@@ -122,3 +122,47 @@ void icg_glass_coefficients(const icg_material *m, float cos_i, float refl[3], f
                           0.5 * rm * (1 + (1 - 2 * rm) * d2) / (1 - rm * rm * d2));
     }
 }
+
+void icg_extinction(const float c[3], float ext[3])
+{
+    for (int k = 0; k < 3; k++) /* Radiance's mylog: a colour of 0 stops light within a few units */
+        ext[k] = c[k] < 1e-40f ? 100.0f : c[k] >= 1 ? 0.0f : -logf(c[k]);
+}
+
+void icg_refract(const icg_material *m, bool front, const float dir[3], const float n[3], const float ray_ext[3],
+                 icg_refraction *out)
+{
+    float inside[3], outside[3] = {0, 0, 0};
+    icg_extinction(m->color, inside);
+    if (m->type == ICG_MAT_INTERFACE)
+        icg_extinction(m->color2, outside);
+    /* the medium the ray came through: the solid's when it hits from
+     * inside, the outer medium's when it hits an interface from outside,
+     * else its own (a dielectric stands in air) */
+    const float *arrived = !front ? inside : m->type == ICG_MAT_INTERFACE ? outside : ray_ext;
+    memcpy(out->ext_arrived, arrived, sizeof out->ext_arrived);
+    memcpy(out->ext_reflected, arrived, sizeof out->ext_reflected);
+    memcpy(out->ext_through, front ? inside : outside, sizeof out->ext_through);
+    double nratio = front ? (double)m->ior2 / m->ior : (double)m->ior / m->ior2; /* n_from / n_to */
+    double cos1 = -((double)dir[0] * n[0] + (double)dir[1] * n[1] + (double)dir[2] * n[2]);
+    cos1 = cos1 < 1e-6 ? 1e-6 : cos1;
+    double d2 = 1 - nratio * nratio * (1 - cos1 * cos1);
+    if (d2 < 1e-6) { /* total internal reflection */
+        out->refl = 1;
+        out->trans = 0;
+        return;
+    }
+    double cos2 = sqrt(d2);
+    double rs = (cos1 - nratio * cos2) / (cos1 + nratio * cos2);
+    double rp = (1 / cos1 - nratio / cos2) / (1 / cos1 + nratio / cos2);
+    out->refl = (float)(0.5 * (rs * rs + rp * rp));
+    out->trans = (float)((1 - out->refl) * nratio * nratio);
+    double bend = nratio * cos1 - cos2, len = 0;
+    for (int k = 0; k < 3; k++) {
+        out->dir[k] = (float)(nratio * dir[k] + bend * n[k]);
+        len += (double)out->dir[k] * out->dir[k];
+    }
+    len = sqrt(len);
+    for (int k = 0; k < 3; k++)
+        out->dir[k] = (float)(out->dir[k] / len);
+}

@@ -60,4 +60,24 @@ float icg_fresnel_estimate(float cos_i);
  * length through it). */
 void icg_glass_coefficients(const icg_material *m, float cos_i, float refl[3], float trans[3]);
 
+/* Radiance's refracting solids (dielectric.c): a `dielectric` or
+ * `interface` hit along dir, on its front (outside) or from inside, with n
+ * the normal turned towards the ray. Light inside a medium of colour c
+ * (what is left after a unit of distance) dies away with extinction
+ * -log c per unit distance. */
+typedef struct {
+    float refl;            /* Fresnel reflectance, both polarisations; 1: total internal reflection */
+    float trans;           /* what the refracted ray carries: (1 - refl) (n_from / n_to)^2 */
+    float dir[3];          /* the refracted direction (when trans > 0) */
+    float ext_arrived[3];  /* extinction along the way the ray came (inside: the solid's) */
+    float ext_through[3];  /* of the medium the refracted ray enters */
+    float ext_reflected[3]; /* of the medium the reflected ray stays in */
+} icg_refraction;
+
+void icg_refract(const icg_material *m, bool front, const float dir[3], const float n[3], const float ray_ext[3],
+                 icg_refraction *out);
+
+/* Extinction per unit distance of a medium of colour c (0 where c >= 1). */
+void icg_extinction(const float c[3], float ext[3]);
+
 #endif

@@ -94,8 +94,20 @@ void icg_direct_scratch_free(icg_direct_scratch *s)
 
 static inline float dot3(const float *a, const float *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, const float org[3], const float dir[3],
-                              float dist, float tr[3])
+/* Whether a ray that left along dir, bent by refraction, still reaches the
+ * distant light `light` (the sun seen through a window of dielectric). */
+static bool reaches_distant(const icg_integrator *in, int light, const float dir[3])
+{
+    const icg_light *l = &in->lights[light];
+    if (l->kind != ICG_LIGHT_DISTANT)
+        return false;
+    int count;
+    const icg_distant *d = &icg_scene_distants(in->scene, &count)[l->index];
+    return dot3(dir, d->dir) >= d->cos_half_angle;
+}
+
+void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, int light, const float org[3],
+                              const float dir[3], float dist, float tr[3])
 {
     path->counts->shadow++;
     tr[0] = tr[1] = tr[2] = 1;
@@ -104,17 +116,51 @@ void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, const fl
             tr[0] = tr[1] = tr[2] = 0;
         return;
     }
-    float p[3] = {org[0], org[1], org[2]};
+    /* passing glass and trans straight on; refracted by a dielectric, as
+     * Radiance's shadow rays are, after which the ray must find the light
+     * wherever it meets it */
+    float p[3] = {org[0], org[1], org[2]}, d[3] = {dir[0], dir[1], dir[2]}, ext[3] = {0, 0, 0};
+    bool bent = false;
     for (int pass = 0; pass < 16; pass++) {
         icg_hit h;
-        if (!icg_scene_intersect(in->scene, p, dir, 0, dist, &h))
+        if (!icg_scene_intersect(in->scene, p, d, 0, bent ? INFINITY : dist, &h)) {
+            /* straight on: through to the sample; bent: out of the scene,
+             * which is the light only for a distant one in that direction */
+            float way = bent ? INFINITY : dist;
+            bool arrived = !bent || reaches_distant(in, light, d);
+            for (int k = 0; k < 3; k++)
+                tr[k] *= !arrived ? 0.0f : ext[k] > 0 ? (isinf(way) ? 0.0f : expf(-ext[k] * way)) : 1.0f;
             return;
-        if (!icg_see_through(in, &h, dir, tr))
-            break;
+        }
+        if (bent && h.light == light) {
+            for (int k = 0; k < 3; k++)
+                tr[k] *= expf(-ext[k] * h.t);
+            return;
+        }
+        const icg_material *m = &in->materials[h.material];
+        if (m->type == ICG_MAT_DIELECTRIC || m->type == ICG_MAT_INTERFACE) {
+            float n[3], sign = h.front ? 1.0f : -1.0f;
+            for (int k = 0; k < 3; k++)
+                n[k] = sign * h.geo_normal[k];
+            icg_refraction rf;
+            icg_refract(m, h.front, d, n, ext, &rf);
+            for (int k = 0; k < 3; k++)
+                tr[k] *= rf.trans * expf(-rf.ext_arrived[k] * h.t);
+            if (!(rf.trans > 0))
+                return;
+            bent = bent || dot3(rf.dir, d) < 1 - 1e-6f;
+            memcpy(d, rf.dir, sizeof d);
+            memcpy(ext, rf.ext_through, sizeof ext);
+        } else {
+            for (int k = 0; k < 3; k++)
+                tr[k] *= ext[k] > 0 ? expf(-ext[k] * h.t) : 1.0f;
+            if (!icg_see_through(in, &h, d, tr))
+                break;
+        }
         for (int k = 0; k < 3; k++)
-            p[k] = h.pos[k] + in->offset * dir[k];
+            p[k] = h.pos[k] + in->offset * d[k];
         dist -= h.t + in->offset;
-        if (dist <= 0)
+        if (!bent && dist <= 0)
             return;
     }
     tr[0] = tr[1] = tr[2] = 0;
@@ -196,7 +242,7 @@ static void source_shadow(const icg_integrator *in, icg_path *path, const source
     if (src->virt)
         icg_virtual_transmittance(in, path, src->virt, 0, above, dir, dist, tr);
     else
-        icg_shadow_transmittance(in, path, above, dir, dist, tr);
+        icg_shadow_transmittance(in, path, src->light, above, dir, dist, tr);
 }
 
 /* Whether a glow's sample is beyond its radius: by the distance to the
@@ -296,7 +342,7 @@ static void trace_pieces(const icg_integrator *in, icg_path *path, const source 
             for (int j = 0; j < m; j++) {
                 piece *b = &pcs[batch[j]];
                 if (blocked[j] && in->has_see_through)
-                    icg_shadow_transmittance(in, path, above, b->dir, b->dist, b->tr);
+                    icg_shadow_transmittance(in, path, src->light, above, b->dir, b->dist, b->tr);
                 else
                     b->tr[0] = b->tr[1] = b->tr[2] = blocked[j] ? 0.0f : 1.0f;
             }

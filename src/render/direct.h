@@ -49,10 +49,12 @@ void icg_direct_scratch_free(icg_direct_scratch *scratch);
 void icg_direct_light(const icg_integrator *in, icg_path *path, const float above[3], const icg_surface *sf,
                       const icg_direct_query *q, float out[3]);
 
-/* Fraction of light that gets from org to org + dist*dir: 0 when blocked,
- * the product of glass transmittances along the way otherwise. */
-void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, const float org[3], const float dir[3],
-                              float dist, float tr[3]);
+/* Fraction of light `light` that gets from org to org + dist*dir: 0 when
+ * blocked, the product of glass and trans transmittances along the way
+ * otherwise; a dielectric refracts the ray (and its colour absorbs), after
+ * which it counts only if it meets the light itself. */
+void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, int light, const float org[3],
+                              const float dir[3], float dist, float tr[3]);
 
 /* Whether a shadow ray passes the surface it hit (glass, an illum whose
  * alternate is glass or void); tr is multiplied by what gets through. */

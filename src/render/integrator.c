@@ -45,6 +45,8 @@ void icg_integrator_init(icg_integrator *in, const icg_scene *scene, const icg_r
     in->materials = icg_scene_materials(scene, &count);
     for (int i = 0; i < count; i++)
         in->has_see_through |= in->materials[i].type == ICG_MAT_GLASS || in->materials[i].type == ICG_MAT_ILLUM ||
+                               in->materials[i].type == ICG_MAT_DIELECTRIC ||
+                               in->materials[i].type == ICG_MAT_INTERFACE ||
                                icg_trans_passes_shadows(&in->materials[i]);
     in->lights = icg_scene_lights(scene, &in->light_count);
     in->mirrors = icg_scene_mirrors(scene, &in->mirror_count);
@@ -69,6 +71,7 @@ typedef struct {
                              rough-lobe sample, never again (Radiance's badcomponent(): their
                              light arrives through the direct calculation) */
     bool fine;            /* camera quality: seen from the camera, directly or through mirrors and glass */
+    float ext[3];         /* extinction per unit distance of the medium the ray is in (a dielectric's) */
     float weight;         /* the luminance of every coefficient so far: what the pixel sees of this ray */
 } ray_state;
 
@@ -149,6 +152,40 @@ static void shade_glass(const icg_integrator *in, icg_path *path, const float di
         trace(in, path, below, dir, &through, tmp, NULL);
         for (int k = 0; k < 3; k++)
             out[k] += trans[k] * tmp[k];
+    }
+}
+
+/* A dielectric or interface (Radiance's dielectric.c): the reflected and
+ * the refracted ray, both traced as glass's are; light dies away inside by
+ * the solid's colour per unit distance (trace() applies it to the way a ray
+ * came, with the extinction the hit says that way had). A refracted ray
+ * does not count for -lr, as in Radiance. */
+static void shade_dielectric(const icg_integrator *in, icg_path *path, const float dir[3], const icg_hit *hit,
+                             const float ng[3], const float ns[3], const float above[3], const icg_material *m,
+                             const ray_state *st, float out[3])
+{
+    icg_refraction rf;
+    icg_refract(m, hit->front, dir, ns, st->ext, &rf);
+    float tmp[3];
+    ray_state reflected = specular_child(st, rf.refl, st->count_emitters, true);
+    memcpy(reflected.ext, rf.ext_reflected, sizeof reflected.ext);
+    if (reflected.weight >= MIN_BRANCH_WEIGHT && st->reflections < in->opt->max_reflections) {
+        float r[3];
+        reflect(dir, ns, r);
+        path->counts->specular++;
+        trace(in, path, above, r, &reflected, tmp, NULL);
+        for (int k = 0; k < 3; k++)
+            out[k] += rf.refl * tmp[k];
+    }
+    ray_state through = specular_child(st, rf.trans, st->count_emitters, false);
+    memcpy(through.ext, rf.ext_through, sizeof through.ext);
+    if (rf.trans > 0 && through.weight >= MIN_BRANCH_WEIGHT) {
+        float below[3];
+        offset_point(hit->pos, ng, -in->offset, below);
+        path->counts->specular++;
+        trace(in, path, below, rf.dir, &through, tmp, NULL);
+        for (int k = 0; k < 3; k++)
+            out[k] += rf.trans * tmp[k];
     }
 }
 
@@ -464,17 +501,42 @@ static void shade(const icg_integrator *in, icg_path *path, const float dir[3], 
             shade_mirror(in, path, dir, ns, above, m, st, out);
     } else if (m->type == ICG_MAT_GLASS) {
         shade_glass(in, path, dir, hit, ng, ns, above, m, st, out);
+    } else if (m->type == ICG_MAT_DIELECTRIC || m->type == ICG_MAT_INTERFACE) {
+        shade_dielectric(in, path, dir, hit, ng, ns, above, m, st, out);
     } else {
         shade_normal(in, path, dir, hit, ng, ns, above, m, st, out);
     }
+}
+
+/* What the way to `hit` took of out: the medium's extinction, which a
+ * dielectric hit from inside says is its own (and an interface hit from
+ * outside, its outer medium's), as Radiance's m_dielectric sets it. */
+static void absorb(const icg_integrator *in, const float dir[3], const icg_hit *hit, const ray_state *st,
+                   float out[3])
+{
+    const icg_material *m = &in->materials[hit->material];
+    float ext[3];
+    if (m->type == ICG_MAT_DIELECTRIC || m->type == ICG_MAT_INTERFACE) {
+        icg_refraction rf;
+        icg_refract(m, hit->front, dir, hit->geo_normal, st->ext, &rf);
+        memcpy(ext, rf.ext_arrived, sizeof ext);
+    } else {
+        memcpy(ext, st->ext, sizeof ext);
+    }
+    for (int k = 0; k < 3; k++)
+        if (ext[k] > 0)
+            out[k] *= expf(-ext[k] * hit->t);
 }
 
 static void trace(const icg_integrator *in, icg_path *path, const float org[3], const float dir[3],
                   const ray_state *st, float out[3], float *distance)
 {
     icg_hit hit;
+    bool in_medium = st->ext[0] > 0 || st->ext[1] > 0 || st->ext[2] > 0;
     if (!icg_scene_intersect(in->scene, org, dir, 0, INFINITY, &hit)) {
         icg_scene_background(in->scene, dir, st->count_emitters, out);
+        for (int k = 0; in_medium && k < 3; k++) /* an endless way through a medium */
+            out[k] *= st->ext[k] > 0 ? 0.0f : 1.0f;
         if (distance)
             *distance = INFINITY;
         return;
@@ -482,6 +544,7 @@ static void trace(const icg_integrator *in, icg_path *path, const float org[3], 
     if (distance)
         *distance = hit.t;
     shade(in, path, dir, &hit, st, out);
+    absorb(in, dir, &hit, st, out);
 }
 
 void icg_integrator_camera(const icg_integrator *in, icg_path *path, const float org[3], const float dir[3],
@@ -499,6 +562,7 @@ void icg_integrator_camera(const icg_integrator *in, icg_path *path, const float
     icg_rng_seed_point(&path->rng, hit->pos, ((uint64_t)path->pattern << 8) ^ SALT_CAMERA);
     ray_state st = {.bounces = in->opt->ambient_bounces, .count_emitters = true, .fine = true, .weight = 1.0f};
     shade(in, path, dir, hit, &st, radiance);
+    absorb(in, dir, hit, &st, radiance);
     if (first) {
         const icg_material *m = &in->materials[hit->material];
         float sign = hit->front ? 1.0f : -1.0f;

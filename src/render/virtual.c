@@ -105,7 +105,7 @@ bool icg_see_through(const icg_integrator *in, const icg_hit *h, const float dir
         return true;
     }
     if (m && m->type != ICG_MAT_GLASS)
-        return false;
+        return false; /* a dielectric bends the ray: icg_shadow_transmittance follows it */
     float refl[3], t[3] = {1, 1, 1};
     if (m)
         icg_glass_coefficients(m, fabsf(dot3(dir, h->geo_normal)), refl, t);
@@ -151,7 +151,7 @@ void icg_virtual_transmittance(const icg_integrator *in, icg_path *path, const i
         dist -= h.t;
     }
     float rest[3];
-    icg_shadow_transmittance(in, path, p, d, dist, rest);
+    icg_shadow_transmittance(in, path, v->light, p, d, dist, rest);
     for (int k = 0; k < 3; k++)
         tr[k] *= rest[k];
 }

@@ -179,6 +179,25 @@ static icg_status add_material(icg_scene *s, const where *w, int nstr, const cha
         if (m.ior < 1.0f)
             return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "refractive index must be at least 1, got %g",
                                  WHERE_ARGS(w), r[3]);
+    } else if (!strcmp(t, "dielectric") || !strcmp(t, "interface")) {
+        /* Radiance's refracting solids: the colour is what is left of light
+         * after a unit of distance inside; dielectric r g b n hartmann
+         * (air outside), interface r1 g1 b1 n1 r2 g2 b2 n2 (medium 1
+         * inside, 2 outside) */
+        bool dielectric = t[0] == 'd';
+        if ((st = check_counts(w, nstr, nint, nreal, dielectric ? 5 : 8, err)) ||
+            (st = check_color(w, r, "transmission", err)) ||
+            (!dielectric && (st = check_color(w, r + 4, "transmission", err))))
+            return st;
+        double n1 = dielectric ? r[3] + r[4] / 500 : r[3], n2 = dielectric ? 1 : r[7];
+        if (!(n1 > 0) || !(n2 > 0))
+            return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "refractive index must be positive, got %g",
+                                 WHERE_ARGS(w), n1 > 0 ? n2 : n1);
+        m.type = dielectric ? ICG_MAT_DIELECTRIC : ICG_MAT_INTERFACE;
+        m.ior = (float)n1;
+        m.ior2 = (float)n2;
+        for (int k = 0; k < 3; k++)
+            m.color2[k] = dielectric ? 1.0f : (float)r[4 + k];
     } else { /* glow */
         if ((st = check_counts(w, nstr, nint, nreal, 4, err)) || (st = check_color(w, r, "radiance", err)))
             return st;
@@ -363,12 +382,12 @@ static int is_one_of(const char *t, const char *const *list)
 }
 
 static const char *const material_types[] = {"plastic", "metal", "plastic2", "metal2", "trans", "mirror", "glass",
-                                             "light", "glow", "spotlight", "illum", NULL};
+                                             "dielectric", "interface", "light", "glow", "spotlight", "illum", NULL};
 static const char *const surface_types[] = {"polygon", "sphere", "bubble", "ring", "cylinder", "tube",
                                             "cone", "cup", "source", "mesh", NULL};
 /* Radiance types icgrid knows of but does not render: a clearer message than "unknown". */
 static const char *const unsupported_types[] = {
-    "trans2", "dielectric", "interface", "plasfunc", "metfunc",
+    "trans2", "plasfunc", "metfunc",
     "transfunc", "plasdata", "metdata", "transdata", "BRTDfunc", "BSDF", "aBSDF",
     "prism1", "prism2", "mist", "antimatter", "texfunc", "texdata", "colorfunc", "brightfunc",
     "colordata", "colorpict", "brightdata", "colortext", "brighttext", "mixfunc", "mixdata",

@@ -15,6 +15,8 @@ typedef enum {
     ICG_MAT_TRANS,   /* Radiance's trans: plastic that also transmits, diffusely and straight through */
     ICG_MAT_MIRROR,  /* perfect specular reflection scaled by colour */
     ICG_MAT_GLASS,   /* thin pane: Fresnel reflection and straight transmission */
+    ICG_MAT_DIELECTRIC, /* a refracting solid in air: Fresnel reflection, refraction, absorption inside */
+    ICG_MAT_INTERFACE,  /* the boundary between two refracting media (1 inside, 2 outside) */
     ICG_MAT_LIGHT,   /* emits radiance `color` on the front side; sampled as a light */
     ICG_MAT_GLOW,    /* emits radiance `color`; a light source only within glow_radius */
     ICG_MAT_ILLUM    /* a secondary light source (mkillum's windows): sampled as a light of radiance
@@ -33,7 +35,10 @@ typedef struct {
     float transmissivity; /* trans: the fraction of what is not reflected specularly that goes through */
     float trans_specular; /* trans: the fraction of what goes through that goes straight (or in a lobe) */
     float orient[3];     /* plastic2, metal2: the orientation vector (turned by the xform it was read under) */
-    float ior;           /* glass: refractive index (1.52 unless given) */
+    float ior;           /* glass: refractive index (1.52 unless given); dielectric, interface: inside */
+    float ior2;          /* dielectric (1, air), interface: refractive index outside */
+    float color2[3];     /* interface: what is left of light after a unit of distance outside
+                            (color: inside); dielectric: 1 */
     float glow_radius;   /* glow (Radiance's maxrad): > 0 a light source for points within this distance
                             and seen beyond it, 0 never a source and seen by every ray (skies), < 0
                             never lights anything: seen only from the camera and through pure

@@ -7,7 +7,8 @@
 # no fireflies, every pixel within 2 x rpict's brightest), and the three kinds
 # of glow (radius positive, zero, negative), spotlights, and a window with an
 # illum, a room lit by the sun through a mirror light shelf, and a room lit
-# through a partition of trans panels (diffuse, clear, frosted). Then the
+# through a partition of trans panels (diffuse, clear, frosted), and a water
+# tank with a glass marble and a crystal ball (dielectric, interface). Then the
 # light of virtual sources alone (-dr 1 less -dr 0, at -ab 0): a planar
 # mirror's images of the sun and a lamp, with their shadows, within 3% of
 # rpict's. Prints the table.
@@ -33,6 +34,7 @@ cases=(
     "scenes/checks/illum.rad scenes/checks/illum.vf 1 256 256"
     "scenes/checks/lightshelf.rad scenes/checks/lightshelf.vf 1 256 256"
     "scenes/checks/trans.rad scenes/checks/trans.vf 1 256 256"
+    "scenes/checks/dielectric.rad scenes/checks/dielectric.vf 1 256 256"
 )
 for c in "${cases[@]}"; do
     read -r scene view ab ad spp <<<"$c"
