@@ -121,7 +121,12 @@ void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, int ligh
      * wherever it meets it */
     float p[3] = {org[0], org[1], org[2]}, d[3] = {dir[0], dir[1], dir[2]}, ext[3] = {0, 0, 0};
     bool bent = false;
-    for (int pass = 0; pass < 16; pass++) {
+    /* blind to what the ray from the point was blind to (Radiance's shadow
+     * rays inherit the clipset), and antimatter on the way changes that */
+    icg_clipset clip = {0};
+    if (path->clip)
+        clip = *path->clip;
+    for (int pass = 0; pass < 64; pass++) {
         icg_hit h;
         if (!icg_scene_intersect(in->scene, p, d, 0, bent ? INFINITY : dist, &h)) {
             /* straight on: through to the sample; bent: out of the scene,
@@ -138,7 +143,20 @@ void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, int ligh
             return;
         }
         const icg_material *m = &in->materials[h.material];
-        if (m->type == ICG_MAT_DIELECTRIC || m->type == ICG_MAT_INTERFACE) {
+        bool unseen = false;
+        if (m->type == ICG_MAT_ANTIMATTER) {
+            if (icg_clip_antimatter(&clip, m, h.front))
+                m = &in->materials[h.material = m->alternate]; /* the wall of a hole */
+            else
+                unseen = true;
+        } else if (in->has_antimatter && icg_clip_hides(&clip, h.material)) {
+            icg_clip_pass(&clip, h.material, h.front);
+            unseen = true;
+        }
+        if (unseen) {
+            for (int k = 0; k < 3; k++)
+                tr[k] *= ext[k] > 0 ? expf(-ext[k] * h.t) : 1.0f;
+        } else if (m->type == ICG_MAT_DIELECTRIC || m->type == ICG_MAT_INTERFACE) {
             float n[3], sign = h.front ? 1.0f : -1.0f;
             for (int k = 0; k < 3; k++)
                 n[k] = sign * h.geo_normal[k];

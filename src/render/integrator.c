@@ -43,11 +43,14 @@ void icg_integrator_init(icg_integrator *in, const icg_scene *scene, const icg_r
     in->opt = opt;
     int count;
     in->materials = icg_scene_materials(scene, &count);
-    for (int i = 0; i < count; i++)
-        in->has_see_through |= in->materials[i].type == ICG_MAT_GLASS || in->materials[i].type == ICG_MAT_ILLUM ||
-                               in->materials[i].type == ICG_MAT_DIELECTRIC ||
-                               in->materials[i].type == ICG_MAT_INTERFACE ||
+    for (int i = 0; i < count; i++) {
+        icg_material_type t = in->materials[i].type;
+        in->has_antimatter |= t == ICG_MAT_ANTIMATTER;
+        /* what a shadow ray may find a way past */
+        in->has_see_through |= t == ICG_MAT_GLASS || t == ICG_MAT_ILLUM || t == ICG_MAT_DIELECTRIC ||
+                               t == ICG_MAT_INTERFACE || t == ICG_MAT_ANTIMATTER ||
                                icg_trans_passes_shadows(&in->materials[i]);
+    }
     in->lights = icg_scene_lights(scene, &in->light_count);
     in->mirrors = icg_scene_mirrors(scene, &in->mirror_count);
     in->cache = opt->cache;
@@ -72,6 +75,7 @@ typedef struct {
                              light arrives through the direct calculation) */
     bool fine;            /* camera quality: seen from the camera, directly or through mirrors and glass */
     float ext[3];         /* extinction per unit distance of the medium the ray is in (a dielectric's) */
+    icg_clipset clip;     /* what it does not see inside antimatter */
     float weight;         /* the luminance of every coefficient so far: what the pixel sees of this ray */
 } ray_state;
 
@@ -401,6 +405,7 @@ static void shade_normal(const icg_integrator *in, icg_path *path, const float d
                           lit_through ? below : NULL, tdiffuse, tspec_color,
                           rough_through ? m->roughness * m->roughness : 0};
         icg_direct_query q = {st->fine, path->pattern, st->weight};
+        path->clip = in->has_antimatter ? &st->clip : NULL;
         icg_direct_light(in, path, above, &sf, &q, out);
     }
     /* Radiance's -st: a faint rough lobe is not sampled; its reflection is
@@ -528,12 +533,51 @@ static void absorb(const icg_integrator *in, const float dir[3], const icg_hit *
             out[k] *= expf(-ext[k] * hit->t);
 }
 
-static void trace(const icg_integrator *in, icg_path *path, const float org[3], const float dir[3],
-                  const ray_state *st, float out[3], float *distance)
+/* Antimatter and what it hides (Radiance's m_clip and raycont): from the
+ * ray's hit on, surfaces the ray does not see are passed, counting the ways
+ * in and out, and antimatter changes what it does not see, until a surface
+ * it sees; that is `hit` (its t from where the ray began), or the antimatter
+ * itself shaded as the hole's wall, which is its first material. False
+ * when the ray leaves the scene. */
+#define MAX_PASSES 64
+static bool settle(const icg_integrator *in, const float dir[3], icg_hit *hit, ray_state *st)
 {
+    for (int pass = 0; pass < MAX_PASSES; pass++) {
+        const icg_material *m = &in->materials[hit->material];
+        if (m->type == ICG_MAT_ANTIMATTER) {
+            icg_clipset before = st->clip;
+            if (icg_clip_antimatter(&st->clip, m, hit->front)) {
+                /* the hole's wall, seen from inside the solid; the rays it
+                 * sends (shadow, reflected) are as blind as the ray that
+                 * met it, as Radiance's inherit its clipset */
+                st->clip = before;
+                hit->material = m->alternate;
+                hit->light = -1;
+                return true;
+            }
+        } else if (icg_clip_hides(&st->clip, hit->material)) {
+            icg_clip_pass(&st->clip, hit->material, hit->front);
+        } else {
+            return true;
+        }
+        float p[3], t0 = hit->t + in->offset;
+        for (int k = 0; k < 3; k++)
+            p[k] = hit->pos[k] + in->offset * dir[k];
+        if (!icg_scene_intersect(in->scene, p, dir, 0, INFINITY, hit))
+            return false;
+        hit->t += t0;
+    }
+    return false;
+}
+
+static void trace(const icg_integrator *in, icg_path *path, const float org[3], const float dir[3],
+                  const ray_state *st_in, float out[3], float *distance)
+{
+    ray_state local = *st_in, *st = &local; /* settle() changes what the ray is blind to */
     icg_hit hit;
     bool in_medium = st->ext[0] > 0 || st->ext[1] > 0 || st->ext[2] > 0;
-    if (!icg_scene_intersect(in->scene, org, dir, 0, INFINITY, &hit)) {
+    if (!icg_scene_intersect(in->scene, org, dir, 0, INFINITY, &hit) ||
+        (in->has_antimatter && !settle(in, dir, &hit, st))) {
         icg_scene_background(in->scene, dir, st->count_emitters, out);
         for (int k = 0; in_medium && k < 3; k++) /* an endless way through a medium */
             out[k] *= st->ext[k] > 0 ? 0.0f : 1.0f;
@@ -561,6 +605,14 @@ void icg_integrator_camera(const icg_integrator *in, icg_path *path, const float
     /* what is random below the camera hit follows from the point it hit */
     icg_rng_seed_point(&path->rng, hit->pos, ((uint64_t)path->pattern << 8) ^ SALT_CAMERA);
     ray_state st = {.bounces = in->opt->ambient_bounces, .count_emitters = true, .fine = true, .weight = 1.0f};
+    icg_hit seen = *hit;
+    if (in->has_antimatter && !settle(in, dir, &seen, &st)) {
+        icg_scene_background(in->scene, dir, true, radiance);
+        if (first)
+            memset(first, 0, sizeof *first);
+        return;
+    }
+    hit = &seen;
     shade(in, path, dir, hit, &st, radiance);
     absorb(in, dir, hit, &st, radiance);
     if (first) {

@@ -30,6 +30,26 @@ typedef struct {
     float radius;                /* half the light's extent (distant: the tangent of half its angle) */
 } icg_virtual;
 
+/* What a ray is blind to inside antimatter (Radiance's clipset), and how
+ * many times it has gone in through the surfaces of those materials without
+ * seeing them (in +1, out -1): where it leaves antimatter while inside one,
+ * it meets the wall of the hole. */
+typedef struct {
+    unsigned char count, tracked;
+    short material[ICG_MAX_CLIP];
+    short entered_material[ICG_MAX_CLIP];
+    signed char entered[ICG_MAX_CLIP];
+} icg_clipset;
+
+/* Antimatter `m` met from the front (entering) or from behind: the
+ * materials it names join the set or leave it; true when the ray is then
+ * inside one of them, where `m`'s first material shades the hole's wall. */
+bool icg_clip_antimatter(icg_clipset *c, const icg_material *m, bool entering);
+/* Whether the ray does not see surfaces of `material`. */
+bool icg_clip_hides(const icg_clipset *c, int material);
+/* The ray went unseeing through a surface of `material`, in (front) or out. */
+void icg_clip_pass(icg_clipset *c, int material, bool front);
+
 /* Shared, read-only during a render. */
 typedef struct {
     const icg_scene *scene;
@@ -43,6 +63,7 @@ typedef struct {
     const icg_render_options *opt;
     float offset;        /* ray origin offset against self-intersection, world units */
     bool has_see_through; /* surfaces shadow rays pass through (glass, illum): a blocked ray looks on */
+    bool has_antimatter; /* rays must look past antimatter and what it cuts */
     icg_cache *cache;    /* irradiance cache, or NULL: brute force */
 } icg_integrator;
 
@@ -64,6 +85,7 @@ typedef struct {
     icg_error *err;      /* where a failure (out of memory in the cache) is told */
     bool failed;
     uint32_t pattern;    /* which fixed light positions camera-quality points use */
+    const icg_clipset *clip; /* what the ray being shaded is blind to: its shadow rays are too */
 } icg_path;
 
 void icg_integrator_init(icg_integrator *in, const icg_scene *scene, const icg_render_options *opt);

@@ -167,6 +167,32 @@ static icg_status add_material(icg_scene *s, const where *w, int nstr, const cha
                                  WHERE_FMT "takes at most 1 string argument (the alternate material), got %d",
                                  WHERE_ARGS(w), nstr);
         m.type = ICG_MAT_ILLUM;
+    } else if (!strcmp(t, "antimatter")) {
+        /* Radiance's antimatter (m_clip.c): a closed surface inside which
+         * rays do not see the surfaces of the materials it names; the first,
+         * unless void, shades the antimatter's surface where a ray leaves it
+         * inside one of them (the wall of the hole it cuts) */
+        if ((st = check_counts(w, 0, nint, nreal, 0, err)))
+            return st;
+        if (nstr < 1 || nstr > ICG_MAX_CLIP)
+            return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "needs 1 to %d material names, got %d", WHERE_ARGS(w),
+                                 ICG_MAX_CLIP, nstr);
+        m.type = ICG_MAT_ANTIMATTER;
+        m.alternate = -1;
+        for (int i = 0; i < nstr; i++) {
+            if (!strcmp(strs[i], "void"))
+                continue;
+            int c = icg_scene_find_material(s, strs[i]);
+            if (c < 0)
+                return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "undefined material '%s'", WHERE_ARGS(w), strs[i]);
+            if (i == 0)
+                m.alternate = c;
+            bool seen = false;
+            for (int j = 0; j < m.clip_count; j++)
+                seen |= m.clip[j] == c;
+            if (!seen)
+                m.clip[m.clip_count++] = c;
+        }
     } else if (!strcmp(t, "glass")) {
         if (nreal != 3 && nreal != 4)
             return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "needs 3 or 4 real arguments, got %d",
@@ -382,14 +408,15 @@ static int is_one_of(const char *t, const char *const *list)
 }
 
 static const char *const material_types[] = {"plastic", "metal", "plastic2", "metal2", "trans", "mirror", "glass",
-                                             "dielectric", "interface", "light", "glow", "spotlight", "illum", NULL};
+                                             "dielectric", "interface", "antimatter", "light", "glow", "spotlight",
+                                             "illum", NULL};
 static const char *const surface_types[] = {"polygon", "sphere", "bubble", "ring", "cylinder", "tube",
                                             "cone", "cup", "source", "mesh", NULL};
 /* Radiance types icgrid knows of but does not render: a clearer message than "unknown". */
 static const char *const unsupported_types[] = {
     "trans2", "plasfunc", "metfunc",
     "transfunc", "plasdata", "metdata", "transdata", "BRTDfunc", "BSDF", "aBSDF",
-    "prism1", "prism2", "mist", "antimatter", "texfunc", "texdata", "colorfunc", "brightfunc",
+    "prism1", "prism2", "mist", "texfunc", "texdata", "colorfunc", "brightfunc",
     "colordata", "colorpict", "brightdata", "colortext", "brighttext", "mixfunc", "mixdata",
     "mixpict", "mixtext", "instance", "alias", "ashik2", "WGMDfunc", NULL};
 

@@ -19,9 +19,12 @@ typedef enum {
     ICG_MAT_INTERFACE,  /* the boundary between two refracting media (1 inside, 2 outside) */
     ICG_MAT_LIGHT,   /* emits radiance `color` on the front side; sampled as a light */
     ICG_MAT_GLOW,    /* emits radiance `color`; a light source only within glow_radius */
+    ICG_MAT_ANTIMATTER, /* cuts holes: inside it rays do not see the materials it names (Radiance's m_clip) */
     ICG_MAT_ILLUM    /* a secondary light source (mkillum's windows): sampled as a light of radiance
                         `color`; otherwise its alternate material, or nothing when that is void */
 } icg_material_type;
+
+#define ICG_MAX_CLIP 8 /* materials one antimatter names, and that a ray can be blind to at once */
 
 typedef struct {
     icg_material_type type;
@@ -44,7 +47,10 @@ typedef struct {
                             never lights anything: seen only from the camera and through pure
                             specular chains from it */
     int alternate;       /* illum: the material it is for every ray but the direct calculation's, or -1
-                            (void: transparent) */
+                            (void: transparent); antimatter: the material that shades the wall of
+                            its hole, or -1 (void: none) */
+    int clip[8];         /* antimatter: the materials whose surfaces it cuts (ICG_MAX_CLIP) */
+    int clip_count;
     bool spot;           /* a light from a `spotlight`: it emits within a cone only */
     float spot_cos;      /* spotlight: cos of half its cone angle */
     float spot_aim[3];   /* spotlight: unit direction of its cone (transformed by the xform it was read under) */

@@ -8,7 +8,8 @@
 # of glow (radius positive, zero, negative), spotlights, and a window with an
 # illum, a room lit by the sun through a mirror light shelf, and a room lit
 # through a partition of trans panels (diffuse, clear, frosted), and a water
-# tank with a glass marble and a crystal ball (dielectric, interface). Then the
+# tank with a glass marble and a crystal ball (dielectric, interface), and a
+# round portal cut through a thick wall by antimatter. Then the
 # light of virtual sources alone (-dr 1 less -dr 0, at -ab 0): a planar
 # mirror's images of the sun and a lamp, with their shadows, within 3% of
 # rpict's. Prints the table.
@@ -35,6 +36,7 @@ cases=(
     "scenes/checks/lightshelf.rad scenes/checks/lightshelf.vf 1 256 256"
     "scenes/checks/trans.rad scenes/checks/trans.vf 1 256 256"
     "scenes/checks/dielectric.rad scenes/checks/dielectric.vf 1 256 256"
+    "scenes/checks/antimatter.rad scenes/checks/antimatter.vf 1 256 256"
 )
 for c in "${cases[@]}"; do
     read -r scene view ab ad spp <<<"$c"
