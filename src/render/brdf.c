@@ -61,6 +61,7 @@ void icg_lobe_setup(icg_lobe *l, const float n[3], const float *orient, float au
     l->aniso = l->au2 != l->av2 && len > 1e-6f;
     if (!l->aniso) { /* along the normal Radiance punts to the mean square roughness */
         l->au2 = l->av2 = 0.5f * (l->au2 + l->av2);
+        icg_onb(n, l->u, l->v); /* any frame: the transmitted lobe's sampler wants one */
         return;
     }
     for (int k = 0; k < 3; k++)
@@ -165,4 +166,39 @@ void icg_refract(const icg_material *m, bool front, const float dir[3], const fl
     len = sqrt(len);
     for (int k = 0; k < 3; k++)
         out->dir[k] = (float)(out->dir[k] / len);
+}
+
+float icg_through_value(const icg_lobe *l, const float d[3], const float wi[3], float cos_o, float omega)
+{
+    float au2 = l->au2 + omega / PI_F, av2 = l->av2 + omega / PI_F, h[3];
+    for (int k = 0; k < 3; k++)
+        h[k] = wi[k] - d[k];
+    float hh = dot3(h, h), e = 0;
+    if (hh > 1e-12f) {
+        float hn = dot3(h, l->n), t = 1 - hn * hn / hh;
+        if (t > 1e-12f) {
+            float hu = dot3(h, l->u), hv = dot3(h, l->v);
+            e = (hu * hu / au2 + hv * hv / av2) / t;
+        }
+    }
+    float cos_i = -dot3(wi, l->n);
+    if (!(cos_i > 0))
+        return 0;
+    return expf(-e) / PI_F * sqrtf(cos_i / (fmaxf(cos_o, 1e-3f) * au2 * av2)) * omega;
+}
+
+bool icg_through_sample(const icg_lobe *l, const float d[3], float u1, float u2, float wi[3])
+{
+    float au = sqrtf(l->au2), av = sqrtf(l->av2), phi = 2 * PI_F * u2;
+    float c = cosf(phi) * au, s = sinf(phi) * av, len = sqrtf(c * c + s * s);
+    c /= len, s /= len;
+    float slope = u1 <= 1e-6f ? 1.0f : sqrtf(-logf(u1) / (c * c / l->au2 + s * s / l->av2));
+    for (int k = 0; k < 3; k++)
+        wi[k] = d[k] + slope * (c * l->u[k] + s * l->v[k]);
+    float n = sqrtf(dot3(wi, wi));
+    if (!(n > 0))
+        return false;
+    for (int k = 0; k < 3; k++)
+        wi[k] /= n;
+    return dot3(wi, l->n) < 0;
 }

@@ -44,6 +44,17 @@ float icg_lobe_value(const icg_lobe *l, const float wo[3], const float wi[3]);
  * vector's azimuth and slope drawn as in Radiance's agaussamp). */
 float icg_lobe_sample(const icg_lobe *l, const float wo[3], float u1, float u2, float wi[3]);
 
+/* Radiance's transmitted lobe of trans and trans2 (normal.c, aniso.c): a
+ * Gaussian about the straight-through direction d, of the lobe's roughness
+ * (its n the normal towards the viewer) widened by the light sample's solid
+ * angle omega, for light from wi behind the surface seen at cos_o: the
+ * weight of that sample (times the transmitted specular colour). */
+float icg_through_value(const icg_lobe *l, const float d[3], const float wi[3], float cos_o, float omega);
+
+/* A direction of that lobe (Radiance's sampler, unweighted); false when it
+ * does not go through the surface. */
+bool icg_through_sample(const icg_lobe *l, const float d[3], float u1, float u2, float wi[3]);
+
 /* Radiance's estimate of the Fresnel reflectance of a smooth surface at
  * incidence cos_i (normal.c's FRESNE): exp(-5.85 cos_i) - 0.00288, never
  * below 0. It raises the specular part seen at grazing angles and takes

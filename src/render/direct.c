@@ -303,11 +303,9 @@ static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_d
         return;
     float omega = ls.solid_angle * src->inv_pieces * spot;
     pc->share = fabsf(cos_i) * omega;
-    if (pc->back && sf->talpha2 > 0) {
-        /* Radiance's transmitted lobe (normal.c, dirnorm): a Gaussian about
-         * the straight-through direction, widened by the piece's size */
-        float a = sf->talpha2 + omega / PI_F, cos_o = fmaxf(dot3(sf->wo, sf->ns), 1e-3f);
-        pc->spec = expf((-2 * dot3(sf->wo, ls.dir) - 2) / a) / (PI_F * a) * omega * sqrtf(-cos_i / cos_o);
+    if (pc->back && sf->tlobe) { /* Radiance's transmitted lobe, widened by the piece's size */
+        float d[3] = {-sf->wo[0], -sf->wo[1], -sf->wo[2]};
+        pc->spec = icg_through_value(sf->tlobe, d, ls.dir, dot3(sf->wo, sf->ns), omega);
     } else if (!pc->back && sf->glossy) {
         pc->spec = sf->rspec * icg_lobe_value(sf->lobe, sf->wo, ls.dir) * pc->share;
     }

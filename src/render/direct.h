@@ -25,7 +25,8 @@ typedef struct {
     const float *below;           /* the point lifted to the back side, or NULL: nothing goes through */
     const float *tdiffuse;        /* diffuse transmittance, RGB */
     const float *tspec_color;     /* colour of the rough transmitted lobe */
-    float talpha2;                /* its roughness squared (0: none, straight through only) */
+    const icg_lobe *tlobe;        /* its lobe (the reflection's roughness and frame), or NULL: none,
+                                     straight through only */
 } icg_surface;
 
 /* How finely and how randomly. Camera quality (`fine`) is for points the

@@ -280,27 +280,12 @@ static void lobe_numbers(icg_path *path, const ray_state *st, int i, int g, int 
  * with weight 1 and the sum is over those taken, as if the albedo were 1
  * (brighter than the weighted rule by up to 10% for roughness 0.2 seen at
  * 60 degrees). */
-/* The transmitted lobe of `trans` (Radiance's gaussamp): the ray's own
- * direction tilted by a Gaussian slope of variance alpha2 around the
- * surface's normal frame; weight 1, false when it does not go through. */
+/* The transmitted lobe of trans and trans2, sampled by Radiance's rule
+ * (normal.c's and aniso.c's gaussamp: no weight) about dir. */
 typedef struct {
-    const float *dir, *ns, *ng;
-    float alpha2;
+    const float *dir;
+    const icg_lobe *lobe;
 } through_lobe;
-
-static bool through_sample(const through_lobe *t, float u1, float u2, float wi[3])
-{
-    float d = u1 <= 1e-6f ? 1.0f : sqrtf(t->alpha2 * -logf(u1)), phi = 2 * PI_F * u2, tb[2][3];
-    icg_onb(t->ns, tb[0], tb[1]);
-    for (int k = 0; k < 3; k++)
-        wi[k] = t->dir[k] + d * (cosf(phi) * tb[0][k] + sinf(phi) * tb[1][k]);
-    float len = sqrtf(dot3(wi, wi));
-    if (!(len > 0))
-        return false;
-    for (int k = 0; k < 3; k++)
-        wi[k] /= len;
-    return dot3(wi, t->ng) < 0;
-}
 
 static void shade_glossy(const icg_integrator *in, icg_path *path, const float ng[3], const float wo[3],
                          const float above[3], const float spec_color[3], float rspec, const icg_lobe *lobe,
@@ -324,7 +309,7 @@ static void shade_glossy(const icg_integrator *in, icg_path *path, const float n
             /* the transmitted lobe has no weight: Radiance averages over the
                  * samples asked for (-ss above 1.5) or those taken */
             float w = 1;
-            if (through ? !through_sample(through, u1, u2, wi)
+            if (through ? !icg_through_sample(through->lobe, through->dir, u1, u2, wi)
                         : (!((w = icg_lobe_sample(lobe, wo, u1, u2, wi)) > 0) || dot3(wi, ng) <= 0))
                 continue;
             float tmp[3];
@@ -395,15 +380,14 @@ static void shade_normal(const icg_integrator *in, icg_path *path, const float d
     }
     offset_point(hit->pos, ng, -in->offset, below);
     bool glossy = !pure && rspec > 1e-6f, rough_through = !pure && tspec > 1e-6f;
-    icg_lobe lobe;
-    if (glossy)
+    icg_lobe lobe; /* reflected, and transmitted about the ray's direction */
+    if (glossy || rough_through)
         icg_lobe_setup(&lobe, ns, m->aniso ? m->orient : NULL, m->roughness,
                        m->aniso ? m->roughness_v : m->roughness);
     if (in->light_count > 0) {
         bool lit_through = tdiff > 1e-6f || rough_through;
         icg_surface sf = {ns, ng, wo, diffuse, spec_color, rspec, glossy ? &lobe : NULL, glossy, fresnel,
-                          lit_through ? below : NULL, tdiffuse, tspec_color,
-                          rough_through ? m->roughness * m->roughness : 0};
+                          lit_through ? below : NULL, tdiffuse, tspec_color, rough_through ? &lobe : NULL};
         icg_direct_query q = {st->fine, path->pattern, st->weight};
         path->clip = in->has_antimatter ? &st->clip : NULL;
         icg_direct_light(in, path, above, &sf, &q, out);
@@ -427,7 +411,7 @@ static void shade_normal(const icg_integrator *in, icg_path *path, const float d
     if (tspec > 1e-6f && pure) {
         shade_straight_through(in, path, dir, below, tspec_color, st, out);
     } else if (sampled_through) {
-        through_lobe t = {dir, ns, ng, m->roughness * m->roughness};
+        through_lobe t = {dir, &lobe};
         shade_glossy(in, path, ng, wo, below, m->color, tspec, NULL, &t, st, out);
     }
     if (rspec > 1e-6f && st->reflections < in->opt->max_reflections) {

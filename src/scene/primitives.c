@@ -89,9 +89,11 @@ static icg_status add_material(icg_scene *s, const where *w, int nstr, const cha
         m.roughness = (float)r[4];
         m.transmissivity = (float)r[5];
         m.trans_specular = (float)r[6];
-    } else if (!strcmp(t, "plastic2") || !strcmp(t, "metal2")) {
+    } else if (!strcmp(t, "plastic2") || !strcmp(t, "metal2") || !strcmp(t, "trans2")) {
         /* Radiance's anisotropic lobes: 4 strings, the orientation vector's
-         * three expressions and a function file, then r g b spec urough vrough */
+         * three expressions and a function file, then r g b spec urough vrough
+         * (trans2: and trans tspec, as trans) */
+        bool through = t[0] == 't';
         if (nstr != 4)
             return icg_error_set(err, ICG_ERR_INPUT,
                                  WHERE_FMT "needs 4 string arguments (ux uy uz funcfile), got %d%s", WHERE_ARGS(w),
@@ -106,8 +108,12 @@ static icg_status add_material(icg_scene *s, const where *w, int nstr, const cha
                                      WHERE_ARGS(w), strs[k]);
             o[k] = (float)d;
         }
-        if ((st = check_counts(w, 0, nint, nreal, 6, err)) || (st = check_reflector(w, r, err)))
+        if ((st = check_counts(w, 0, nint, nreal, through ? 8 : 6, err)) || (st = check_reflector(w, r, err)))
             return st;
+        for (int k = 6; through && k < 8; k++)
+            if (!(r[k] >= 0 && r[k] <= 1))
+                return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "%s must be in [0, 1], got %g", WHERE_ARGS(w),
+                                     k == 6 ? "transmissivity" : "transmitted specularity", r[k]);
         if (!(r[4] > 1e-6 && r[5] > 1e-6))
             return icg_error_set(err, ICG_ERR_INPUT,
                                  WHERE_FMT "roughness must be above 0 in both directions, got %g and %g",
@@ -115,7 +121,11 @@ static icg_status add_material(icg_scene *s, const where *w, int nstr, const cha
         icg_xform_vector(xf, o, m.orient);
         if (!(m.orient[0] * m.orient[0] + m.orient[1] * m.orient[1] + m.orient[2] * m.orient[2] > 0))
             return bad(err, w, "the orientation vector must not be zero");
-        m.type = !strcmp(t, "plastic2") ? ICG_MAT_PLASTIC : ICG_MAT_METAL;
+        m.type = through ? ICG_MAT_TRANS : !strcmp(t, "plastic2") ? ICG_MAT_PLASTIC : ICG_MAT_METAL;
+        if (through) {
+            m.transmissivity = (float)r[6];
+            m.trans_specular = (float)r[7];
+        }
         m.aniso = true;
         m.specularity = (float)r[3];
         m.roughness = (float)r[4];
@@ -407,14 +417,15 @@ static int is_one_of(const char *t, const char *const *list)
     return 0;
 }
 
-static const char *const material_types[] = {"plastic", "metal", "plastic2", "metal2", "trans", "mirror", "glass",
-                                             "dielectric", "interface", "antimatter", "light", "glow", "spotlight",
-                                             "illum", NULL};
+static const char *const material_types[] = {"plastic",    "metal",     "plastic2",   "metal2", "trans",
+                                             "trans2",     "mirror",    "glass",      "dielectric", "interface",
+                                             "antimatter", "light",     "glow",       "spotlight",  "illum",
+                                             NULL};
 static const char *const surface_types[] = {"polygon", "sphere", "bubble", "ring", "cylinder", "tube",
                                             "cone", "cup", "source", "mesh", NULL};
 /* Radiance types icgrid knows of but does not render: a clearer message than "unknown". */
 static const char *const unsupported_types[] = {
-    "trans2", "plasfunc", "metfunc",
+    "plasfunc", "metfunc",
     "transfunc", "plasdata", "metdata", "transdata", "BRTDfunc", "BSDF", "aBSDF",
     "prism1", "prism2", "mist", "texfunc", "texdata", "colorfunc", "brightfunc",
     "colordata", "colorpict", "brightdata", "colortext", "brighttext", "mixfunc", "mixdata",
