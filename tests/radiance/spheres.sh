@@ -50,20 +50,38 @@ one_sphere() {
     echo "void $mat" | sed 's/^void \([a-z0-9]*\)/void \1 ball_mat/' >>"$scene"
     echo "ball_mat sphere ball 0 0 4 0 0 0 1" >>"$scene"
     oconv "$scene" >"$out/scene.oct"
-    # shellcheck disable=SC2086 # the view and the options are lists of words
-    rpict $view -x $((8 * size)) -y $((8 * size)) -ps 1 -pj 0 -lw 0 -lr 8 $rad_opts "$out/scene.oct" \
-        >"$out/rpict.hdr" 2>"$out/rpict.log"
+    local n=$((8 * size))
+    if [[ $mat =~ ^(glass|dielectric|interface) && $env == *light* ]]; then
+        # a lamp's glints in a glass sphere, after reflections inside it, are
+        # smaller than a pixel: a ray at each pixel's centre finds them or
+        # not by a hair (single pixels of 1 against 0 either way, 3% of the
+        # rim), so both take the pixel's average: rpict at 4 x, box-filtered
+        # down, and icgrid 16 samples a pixel
+        # shellcheck disable=SC2086 # the view and the options are lists of words
+        rpict $view -x $((4 * n)) -y $((4 * n)) -ps 1 -pj 0 -lw 0 -lr 8 $rad_opts "$out/scene.oct" 2>"$out/rpict.log" |
+            pfilt -1 -x "$n" -y "$n" >"$out/rpict.hdr"
+        icg_opts=${icg_opts//-pj 0/} # jittered over the pixel
+        [[ $icg_opts == *--spp* ]] || icg_opts="$icg_opts --spp 16"
+    else
+        # shellcheck disable=SC2086
+        rpict $view -x "$n" -y "$n" -ps 1 -pj 0 -lw 0 -lr 8 $rad_opts "$out/scene.oct" >"$out/rpict.hdr" \
+            2>"$out/rpict.log"
+    fi
     # shellcheck disable=SC2086
-    "$ICGRID" render $view -x $((8 * size)) -y $((8 * size)) -lw 0 $icg_opts -q -o "$out/icgrid.exr" "$scene"
+    "$ICGRID" render $view -x "$n" -y "$n" -lw 0 $icg_opts -q -o "$out/icgrid.exr" "$scene"
     local ic im ir rc rm rr line
     read -r _ ic _ im _ ir < <("$TOOLS/bands" "$out/icgrid.exr")
     read -r _ rc _ rm _ rr < <("$TOOLS/bands" "$out/rpict.hdr")
     line=$(awk -v a="$ic $im $ir" -v b="$rc $rm $rr" -v tol="$tolerance" 'BEGIN {
         split(a, x); split(b, y); bad = 0; s = ""
         for (i = 1; i <= 3; i++) {
-            # a band dark in both (below 1e-6: light that came through a
-            # metre of absorbing solid) is alike whatever the ratio
-            r = y[i] > 1e-6 ? x[i] / y[i] : (x[i] > 1e-6 ? 99 : 1)
+            # a band dark in both, below 1% of the brightest band of the sphere
+            # (what a backlit glass sphere shows at its centre: faint
+            # glints finer than the pixels), or below 1e-6 (light that
+            # came through a metre of absorbing solid), is not compared
+            dark = (y[1] > y[2] ? (y[1] > y[3] ? y[1] : y[3]) : (y[2] > y[3] ? y[2] : y[3])) * 0.01
+            if (dark < 1e-6) dark = 1e-6
+            r = y[i] > dark || x[i] > 2 * dark ? (y[i] > 0 ? x[i] / y[i] : 99) : 1
             s = s sprintf(" %.3f", r)
             if (r < 1 - tol || r > 1 + tol) bad = 1
         }
