@@ -2,7 +2,9 @@
 # Installs what icgrid needs on Debian (DESIGN.md "Dependencies") when any of
 # it is missing. Idempotent, and silent when everything is already there.
 #   scripts/deps.sh          build and run: compilers and libraries
-#   scripts/deps.sh --test   also what the tests use: Radiance 6.0 (pyradiance)
+#   scripts/deps.sh --test   also what the tests use: Radiance 6.0 (pyradiance),
+#                            valgrind, Slurm and MUNGE (scripts/grid/slurm-local.sh
+#                            starts a one-node cluster of them for the tests)
 set -euo pipefail
 
 packages=(
@@ -43,7 +45,7 @@ install_pyradiance() {
 main() {
     install_debian "${packages[@]}"
     if [ "${1:-}" = "--test" ]; then
-        install_debian valgrind
+        install_debian valgrind slurm-wlm munge
         install_pyradiance
     fi
 }

@@ -1,0 +1,298 @@
+# scripts/grid/lib/settings.sh: the command line and the configuration file
+# (flags win), their checks, the rendering options every job gets, the
+# camera path and the scene, and the output folder with its configuration
+# and its copy of icgrid. Sourced by scripts/grid/pipeline with its
+# arguments; sets the globals the phases read.
+# shellcheck shell=bash
+# ---- command line and configuration ------------------------------------------
+
+declare -A flag=() cfg=()
+opts_flag=()
+positional=()
+config_file=""
+
+need_value() {
+    (($2 >= 2)) || die "$1 needs a value (see --help)"
+}
+
+while (($#)); do
+    a=$1
+    case $a in
+        -h | --help)
+            usage
+            exit 0
+            ;;
+        --backend | --mode | --config | --keyframes | --jobs | --threads | --out | \
+            --stop-ratio | --base-rays | -x | -y | --width | --height | -n)
+            need_value "$a" $#
+            case $a in
+                --backend) flag[BACKEND]=$2 ;;
+                --mode) flag[MODE]=$2 ;;
+                --config) config_file=$2 ;;
+                --keyframes) flag[KEYFRAMES]=$2 ;;
+                --jobs) flag[JOBS]=$2 ;;
+                --threads | -n) flag[THREADS]=$2 ;;
+                --out) flag[OUT]=$2 ;;
+                --stop-ratio) flag[STOP_RATIO]=$2 ;;
+                --base-rays) flag[BASE_RAYS]=$2 ;;
+                -x | --width) flag[WIDTH]=$2 ;;
+                -y | --height) flag[HEIGHT]=$2 ;;
+            esac
+            shift 2
+            ;;
+        --bfm-region)
+            (($# >= 5)) || die "--bfm-region needs four numbers: X0 Y0 X1 Y1"
+            flag[BFM_REGION]="$2 $3 $4 $5"
+            shift 5
+            ;;
+        --)
+            shift
+            positional+=("$@")
+            break
+            ;;
+        -[a-zA-Z-]*)
+            n=$(opt_arity "$a")
+            if ((n == -2)); then
+                die "$a is set by the pipeline for every job; it cannot be given"
+            elif ((n == -1)); then
+                # An option this script does not know: it takes the numbers after it.
+                opts_flag+=("$a")
+                shift
+                while (($#)) && is_number "$1"; do
+                    opts_flag+=("$1")
+                    shift
+                done
+            else
+                (($# > n)) || die "$a needs $n value(s)"
+                opts_flag+=("${@:1:n+1}")
+                shift $((n + 1))
+            fi
+            ;;
+        *)
+            positional+=("$a")
+            shift
+            ;;
+    esac
+done
+
+if [[ -n $config_file ]]; then
+    [[ -f $config_file ]] || die "$config_file: no such configuration file"
+    lineno=0
+    while IFS= read -r line || [[ -n $line ]]; do
+        lineno=$((lineno + 1))
+        line=${line%$'\r'}
+        [[ $line =~ ^[[:space:]]*(#.*)?$ ]] && continue
+        if [[ ! $line =~ ^[[:space:]]*([A-Z_0-9]+)[[:space:]]*=(.*)$ ]]; then
+            die "$config_file:$lineno: not a KEY=value line: $line"
+        fi
+        key=${BASH_REMATCH[1]}
+        val=${BASH_REMATCH[2]}
+        val=${val#"${val%%[![:space:]]*}"}
+        val=${val%"${val##*[![:space:]]}"}
+        if [[ $val =~ ^\"(.*)\"$ || $val =~ ^\'(.*)\'$ ]]; then
+            val=${BASH_REMATCH[1]}
+        fi
+        case $key in
+            BACKEND | MODE | KEYFRAMES | JOBS | THREADS | OUT | STOP_RATIO | BASE_RAYS | WIDTH | HEIGHT | \
+                OPTIONS | VIEW_PATH | SCENES | BFM_REGION) cfg[$key]=$val ;;
+            *) die "$config_file:$lineno: unknown setting $key (see docs/PIPELINE.md)" ;;
+        esac
+    done <"$config_file"
+fi
+
+setting() { # KEY DEFAULT: the flag, else the configuration file, else DEFAULT
+    if [[ -n ${flag[$1]+x} ]]; then
+        printf '%s' "${flag[$1]}"
+    elif [[ -n ${cfg[$1]+x} ]]; then
+        printf '%s' "${cfg[$1]}"
+    else
+        printf '%s' "$2"
+    fi
+}
+
+cores=$(nproc 2>/dev/null || echo 1)
+backend=$(setting BACKEND local)
+mode=$(setting MODE twopass)
+nkeys=$(setting KEYFRAMES 8)
+jobs=$(setting JOBS "$cores")
+out=$(setting OUT out/pipeline)
+stop_ratio=$(setting STOP_RATIO 10)
+base_rays=$(setting BASE_RAYS 128)
+width=$(setting WIDTH 512)
+height=$(setting HEIGHT 512)
+bfm_region=$(setting BFM_REGION "")
+if [[ -n $bfm_region && ! $bfm_region =~ ^[0-9]+\ [0-9]+\ [0-9]+\ [0-9]+$ ]]; then
+    die "--bfm-region '$bfm_region': give four whole numbers X0 Y0 X1 Y1"
+fi
+
+# local is the one backend there is (docs/PIPELINE.md, "Backends")
+[[ $backend == local ]] || die "--backend '$backend': the backend is local (job slots on this machine)"
+
+case $mode in
+    twopass | singlepass) ;;
+    *) die "--mode must be twopass or singlepass, not '$mode'" ;;
+esac
+is_count "$nkeys" || die "--keyframes must be a positive whole number, not '$nkeys'"
+is_count "$jobs" || die "--jobs must be a positive whole number, not '$jobs'"
+is_count "$width" || die "-x must be a positive whole number, not '$width'"
+is_count "$height" || die "-y must be a positive whole number, not '$height'"
+is_number "$stop_ratio" || die "--stop-ratio must be a number, not '$stop_ratio'"
+is_count "$base_rays" || die "--base-rays must be a positive whole number, not '$base_rays'"
+nkeys=$((10#$nkeys))
+jobs=$((10#$jobs))
+
+# Rendering options: the configuration's, then the command line's.  A repeated
+# option keeps its first place and its last value (as icgrid takes the last),
+# so the flags win and "--config DIR/config -ab 2" is the same run when DIR
+# had -ab 2; long aliases become the short names.  -q is dropped (jobs are
+# always quiet) and -n becomes the THREADS setting.
+opts_cfg=()
+if [[ -n ${cfg[OPTIONS]:-} ]]; then
+    read -ra opts_cfg <<<"${cfg[OPTIONS]}"
+fi
+options=()
+threads_from_opts=""
+normalise_options() {
+    local -a w=("$@") order=()
+    local -A value=()
+    local i=0 n name vals
+    while ((i < ${#w[@]})); do
+        n=$(opt_arity "${w[i]}")
+        name=$(opt_canon "${w[i]}")
+        ((n != -2)) || die "${w[i]} is set by the pipeline for every job; it cannot be in OPTIONS"
+        i=$((i + 1))
+        vals=""
+        if ((n == -1)); then
+            while ((i < ${#w[@]})) && is_number "${w[i]}"; do
+                vals+=" ${w[i]}"
+                i=$((i + 1))
+            done
+        else
+            ((i + n <= ${#w[@]})) || die "$name needs $n value(s)"
+            for ((; n > 0; n--, i++)); do
+                vals+=" ${w[i]}"
+            done
+        fi
+        case $name in
+            -q) ;;
+            -n) threads_from_opts=${vals# } ;;
+            *)
+                [[ -n ${value[$name]+x} ]] || order+=("$name")
+                value[$name]=$vals
+                ;;
+        esac
+    done
+    local -a more
+    for name in "${order[@]}"; do
+        read -ra more <<<"${value[$name]}"
+        options+=("$name" "${more[@]}")
+    done
+}
+normalise_options "${opts_cfg[@]}" "${opts_flag[@]}"
+for w in "${options[@]}"; do
+    [[ $w != *[[:space:]]* ]] || die "rendering option values cannot contain spaces: '$w'"
+done
+threads=$(setting THREADS "${threads_from_opts:-$((cores / jobs > 0 ? cores / jobs : 1))}")
+is_count "$threads" || die "--threads must be a positive whole number, not '$threads'"
+
+# The camera path and the scene: the command line's, else the configuration's.
+if ((${#positional[@]})); then
+    ((${#positional[@]} >= 2)) || die "give the camera path PATH.vf and at least one SCENE file (see --help)"
+    view_path=${positional[0]}
+    scenes=("${positional[@]:1}")
+else
+    view_path=${cfg[VIEW_PATH]:-}
+    scenes=()
+    if [[ -n ${cfg[SCENES]:-} ]]; then
+        read -ra scenes <<<"${cfg[SCENES]}"
+    fi
+    [[ -n $view_path && ${#scenes[@]} -gt 0 ]] ||
+        die "give the camera path PATH.vf and at least one SCENE file (see --help)"
+fi
+[[ -f $view_path ]] || die "$view_path: no such camera path file"
+view_path=$(abspath "$view_path")
+for i in "${!scenes[@]}"; do
+    [[ -f ${scenes[i]} ]] || die "${scenes[i]}: no such scene file"
+    scenes[i]=$(abspath "${scenes[i]}")
+done
+for p in "$view_path" "${scenes[@]}" "$out"; do
+    [[ $p != *[[:space:]]* ]] || die "paths with spaces are not supported: '$p'"
+done
+out=$(abspath "$out")
+
+# The icgrid executable.
+icgrid=${ICGRID:-$repo/bin/icgrid}
+if [[ $icgrid != */* ]]; then
+    icgrid=$(command -v "$icgrid" || true)
+fi
+[[ -n $icgrid && -x $icgrid ]] || die "icgrid executable '${ICGRID:-$repo/bin/icgrid}' not found (build with make, or set ICGRID)"
+icgrid=$(abspath "$icgrid")
+needed_commands=(render bfm cache diff)
+[[ $mode == twopass ]] && needed_commands+=(keyframes prepass merge)
+for c in "${needed_commands[@]}"; do
+    "$icgrid" "$c" --help >/dev/null 2>&1 || die "$icgrid has no '$c' command (rebuild it with make)"
+done
+
+# Frames of the path: its view lines, as icgrid counts them.
+nframes=$(awk '$1 ~ /^-v/ || $1 == "rpict" || $1 == "rvu" || $1 == "rview" || $1 == "rtrace" || $1 == "VIEW=" { n++ }
+               END { print n + 0 }' "$view_path")
+((nframes > 0)) || die "$view_path: no view lines"
+((nframes >= 2)) || die "$view_path: one view only; a walk-through needs two frames at least"
+
+# ---- the output folder and its configuration ---------------------------------
+
+signature() { # the settings the outputs depend on, one a line
+    printf 'MODE=%s\nVIEW_PATH=%s\nSCENES=%s\nWIDTH=%s\nHEIGHT=%s\nOPTIONS=%s\n' \
+        "$mode" "$view_path" "${scenes[*]}" "$width" "$height" "${options[*]}"
+    if [[ $mode == twopass ]]; then
+        printf 'KEYFRAMES=%s\nSTOP_RATIO=%s\nBASE_RAYS=%s\n' "$nkeys" "$stop_ratio" "$base_rays"
+    fi
+}
+
+mkdir -p "$out"
+exec 9>"$out/.lock"
+flock -n 9 || die "another pipeline is running in $out"
+
+if [[ -f $out/config ]]; then
+    old=$(grep -E '^(MODE|VIEW_PATH|SCENES|WIDTH|HEIGHT|OPTIONS|KEYFRAMES|STOP_RATIO|BASE_RAYS)=' "$out/config" || true)
+    if [[ $old != "$(signature)" ]]; then
+        {
+            echo "pipeline: $out holds a run with another configuration:"
+            diff <(printf '%s\n' "$old") <(signature) | sed -n 's/^</  was/p; s/^>/  now/p' || true
+            echo "pipeline: choose another --out, or remove $out to start again"
+        } >&2
+        exit 2
+    fi
+fi
+config_tmp=$out/config.tmp.$$
+{
+    echo "# icgrid pipeline configuration: scripts/grid/pipeline --config $out/config"
+    echo "# repeats (or finishes) the run; flags given with it win."
+    signature
+    printf 'BACKEND=%s\nJOBS=%s\nTHREADS=%s\nOUT=%s\n' "$backend" "$jobs" "$threads" "$out"
+    [[ -z $bfm_region ]] || printf 'BFM_REGION=%s\n' "$bfm_region"
+} >"$config_tmp"
+mv -f "$config_tmp" "$out/config"
+
+mkdir -p "$out/frames" "$out/png" "$out/stats" "$out/logs"
+[[ $mode == twopass ]] && mkdir -p "$out/pass1"
+# Temporaries a killed job left behind (the tools write NAME.tmp.PID.N).
+find "$out" -maxdepth 2 -name '*.tmp.*' -type f -delete
+
+# Every job of a run uses one executable: a copy in the output folder (as a
+# grid job stages its binary), so rebuilding bin/icgrid during a run changes
+# nothing under it.
+icgrid_source=$icgrid
+mkdir -p "$out/bin"
+if ! cmp -s "$icgrid_source" "$out/bin/icgrid"; then
+    cp "$icgrid_source" "$out/bin/icgrid.tmp.$$"
+    chmod 755 "$out/bin/icgrid.tmp.$$"
+    mv -f "$out/bin/icgrid.tmp.$$" "$out/bin/icgrid"
+fi
+icgrid=$out/bin/icgrid
+for c in "${needed_commands[@]}"; do
+    "$icgrid" "$c" --help >/dev/null 2>&1 ||
+        die "the copy of $icgrid_source does not run '$c --help' (was it being rebuilt? run again)"
+done
+
+

@@ -1,0 +1,44 @@
+# scripts/grid/phases/merge.sh: the shards merged into merged.icc, again when it is
+# missing or bad, older than a shard, or made from another set of shards.
+# Sets merged_sum, the checksum frames name their cache by.
+# shellcheck shell=bash
+
+phase_merge() {
+    # (c) merge: again when it is missing or bad, older than a shard, or made
+    # from another set of shards.
+    t0=$(now)
+    merged=$out/merged.icc
+    merged_list=$out/stats/merge.shards
+    need_merge=0
+    if ! cache_ok "$merged" || [[ ! -s $out/stats/merge.json ]]; then
+        need_merge=1
+    elif [[ ! -f $merged_list || $(<"$merged_list") != "$(printf '%s\n' "${shards[@]##*/}")" ]]; then
+        need_merge=1
+    else
+        for s in "${shards[@]}"; do
+            if [[ $s -nt $merged ]]; then
+                need_merge=1
+                break
+            fi
+        done
+    fi
+    reset_jobs
+    if ((need_merge)); then
+        rm -f "$merged_list"
+        cmd=""
+        qadd "$icgrid" merge -o "$merged" --stats "$out/stats/merge.json" "${shards[@]}"
+        cmd+=" >"
+        qadd "$out/logs/merge.log"
+        add_job merge "$out/logs/merge.log" "${cmd# } 2>&1"
+    fi
+    ran[merge]=$need_merge
+    skipped[merge]=$((1 - need_merge))
+    backend_run merge "merge" "$((1 - need_merge))"
+    if ((need_merge)); then
+        printf '%s\n' "${shards[@]##*/}" >"$merged_list"
+    fi
+    wall[merge]=$(elapsed "$t0" "$(now)")
+    # Frames name the merged cache they were rendered from by its checksum, so
+    # a merge that gives the same cache again leaves them valid.
+    merged_sum=$(sha256sum "$merged" | cut -d' ' -f1)
+}
