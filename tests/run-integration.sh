@@ -96,12 +96,17 @@ for script in tests/integration/test_*.sh; do
     name=${script##*/}
     name=${name%.sh}
     status=0
-    timeout "$script_timeout" bash "$script" >"$tmp/log" 2>&1 || status=$?
+    # a script may ask for longer (a line "# timeout: SECONDS"), and under
+    # the sanitizers, whose builds run several times slower, it gets twice that
+    limit=$(sed -n 's/^# timeout: \([0-9][0-9]*\)$/\1/p' "$script" | head -n 1)
+    limit=${limit:-$script_timeout}
+    [[ ${SANITIZED:-0} == 1 ]] && limit=$((2 * limit))
+    timeout "$limit" bash "$script" >"$tmp/log" 2>&1 || status=$?
     if [[ $status -eq 0 ]]; then
         passed "integration/$name"
     else
         if [[ $status -eq 124 ]]; then
-            failed "integration/$name (timed out after ${script_timeout} s)"
+            failed "integration/$name (timed out after ${limit} s)"
         else
             failed "integration/$name (exit status $status)"
         fi

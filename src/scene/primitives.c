@@ -240,7 +240,7 @@ static icg_status add_material(icg_scene *s, const where *w, int nstr, const cha
         m.type = ICG_MAT_GLOW;
         m.glow_radius = (float)r[3];
     }
-    for (int i = 0; i < 3; i++) {
+    for (int i = 0; i < 3 && m.type != ICG_MAT_ANTIMATTER; i++) { /* antimatter has no reals */
         m.color[i] = (float)r[i];
         if (m.type == ICG_MAT_LIGHT || m.type == ICG_MAT_GLOW || m.type == ICG_MAT_ILLUM)
             m.emission[i] = m.color[i];

@@ -36,10 +36,13 @@ for env in "${environments[@]}"; do
                 # pixel, so one sample a pixel would see that spot alike
                 # everywhere: 9% too bright at the centre at 16 samples,
                 # 3% at 64, 0.6% at 256), at a third of the size
-                whole=$size
+                # (under the sanitizers, whose builds run several times
+                # slower, 16 samples, and the bias they leave allowed: 10%)
+                whole=$size spp=256 tolerance=0.02
+                [[ ${SANITIZED:-0} == 1 ]] && spp=16 tolerance=0.1
                 size=$(( size / 3 > 16 ? size / 3 : 16 ))
                 one_sphere "$name -ss 16" "${env#*:}" "$mat" "-ab 0 -dj 0 -ds 0 -ss 16" \
-                    "-ab 0 -dj 0 -ds 0 --camera-ds 0 -ss 16 --spp 256 -pj 0"
+                    "-ab 0 -dj 0 -ds 0 --camera-ds 0 -ss 16 --spp $spp -pj 0" "$tolerance"
                 size=$whole
             else
                 one_sphere "$name -ss $ss" "${env#*:}" "$mat" "-ab 0 -dj 1 -ds 0.01 -ss $ss" "-ab 0 -ss $ss"

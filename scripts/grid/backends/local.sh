@@ -1,6 +1,11 @@
 # scripts/grid/backends/local.sh: the local backend, job slots on this
 # machine with GNU parallel. A backend gives the phases:
 #   backend_check            what it needs is there (else die)
+#   backend_busy             dies when jobs of the output folder's run still go
+#   backend_async            1 when backend_run only submits (the jobs run later)
+#   backend_pipeline         runs the run: run_phases (the driver's), or its own way
+#   backend_status, backend_cancel
+#                            --status DIR and --cancel DIR
 #   backend_run PHASE LABEL DONE
 #                            runs the phase's queued jobs (job_names[],
 #                            job_logs[], job_cmds[]: lib/common.sh), stopping
@@ -9,6 +14,22 @@
 
 backend_check() {
     command -v parallel >/dev/null || die "GNU parallel is needed for the local backend (scripts/deps.sh installs it)"
+}
+
+backend_busy() { :; } # the folder's lock says it all: jobs end with the run
+
+backend_async=0 # backend_run returns when the jobs are done
+
+backend_pipeline() { run_phases; }
+
+backend_status() {
+    local frames
+    frames=$(find "$out/frames" -name 'frame_*.exr' 2>/dev/null | wc -l)
+    echo "local run in $out: $frames frames rendered; report: $([[ -s $out/report.md ]] && echo "$out/report.md" || echo none yet)"
+}
+
+backend_cancel() {
+    echo "pipeline: a local run ends with its command (Ctrl-C); there is nothing to cancel in $out" >&2
 }
 
 

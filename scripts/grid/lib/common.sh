@@ -172,8 +172,16 @@ stats_rows() {
     END { flush() }' "$@"
 }
 
-sum_seconds() {
-    stats_rows "$@" | awk '$1 != "-" { s += $1 } END { print s + 0 }'
+sum_seconds() { # of the files that exist: a failed job wrote none
+    local f there=()
+    for f in "$@"; do
+        [[ -s $f ]] && there+=("$f")
+    done
+    ((${#there[@]})) || {
+        echo 0
+        return 0
+    }
+    stats_rows "${there[@]}" | awk '$1 != "-" { s += $1 } END { print s + 0 }'
 }
 
 

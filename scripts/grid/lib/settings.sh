@@ -22,10 +22,27 @@ while (($#)); do
             usage
             exit 0
             ;;
+        --wait)
+            wait_for_cluster=1
+            shift
+            ;;
+        --finish)
+            # internal: the job that ends a Slurm run (backends/slurm.sh)
+            need_value "$a" $#
+            finish_attempt=$2
+            shift 2
+            ;;
         --backend | --mode | --config | --keyframes | --jobs | --threads | --out | \
-            --stop-ratio | --base-rays | -x | -y | --width | --height | -n)
+            --stop-ratio | --base-rays | -x | -y | --width | --height | -n | \
+            --partition | --account | --mem | --time | --array-limit | --retries)
             need_value "$a" $#
             case $a in
+                --partition) flag[SLURM_PARTITION]=$2 ;;
+                --account) flag[SLURM_ACCOUNT]=$2 ;;
+                --mem) flag[SLURM_MEM]=$2 ;;
+                --time) flag[SLURM_TIME]=$2 ;;
+                --array-limit) flag[ARRAY_LIMIT]=$2 ;;
+                --retries) flag[RETRIES]=$2 ;;
                 --backend) flag[BACKEND]=$2 ;;
                 --mode) flag[MODE]=$2 ;;
                 --config) config_file=$2 ;;
@@ -94,7 +111,8 @@ if [[ -n $config_file ]]; then
         fi
         case $key in
             BACKEND | MODE | KEYFRAMES | JOBS | THREADS | OUT | STOP_RATIO | BASE_RAYS | WIDTH | HEIGHT | \
-                OPTIONS | VIEW_PATH | SCENES | BFM_REGION) cfg[$key]=$val ;;
+                OPTIONS | VIEW_PATH | SCENES | BFM_REGION | SLURM_PARTITION | SLURM_ACCOUNT | SLURM_MEM | \
+                SLURM_TIME | ARRAY_LIMIT | RETRIES) cfg[$key]=$val ;;
             *) die "$config_file:$lineno: unknown setting $key (see docs/PIPELINE.md)" ;;
         esac
     done <"$config_file"
@@ -125,8 +143,30 @@ if [[ -n $bfm_region && ! $bfm_region =~ ^[0-9]+\ [0-9]+\ [0-9]+\ [0-9]+$ ]]; th
     die "--bfm-region '$bfm_region': give four whole numbers X0 Y0 X1 Y1"
 fi
 
-# local is the one backend there is (docs/PIPELINE.md, "Backends")
-[[ $backend == local ]] || die "--backend '$backend': the backend is local (job slots on this machine)"
+case $backend in
+    local | slurm) ;;
+    *) die "--backend '$backend': local (job slots on this machine) or slurm" ;;
+esac
+# the Slurm backend's resources (docs/CLUSTER.md): CPUs a job are the threads
+slurm_partition=$(setting SLURM_PARTITION "")
+slurm_account=$(setting SLURM_ACCOUNT "")
+slurm_mem=$(setting SLURM_MEM 2G)
+slurm_time=$(setting SLURM_TIME 1:00:00)
+array_limit=$(setting ARRAY_LIMIT "$jobs")
+retries=$(setting RETRIES 2)
+is_count "$array_limit" || die "--array-limit must be a positive whole number, not '$array_limit'"
+[[ $retries =~ ^[0-9]+$ ]] || die "--retries must be a whole number, not '$retries'"
+[[ -z ${finish_attempt:-} || $finish_attempt =~ ^[0-9]+$ ]] || die "--finish takes an attempt number"
+if [[ $nkeys == auto ]]; then
+    # as the thesis takes N from the idle resources: the idle CPUs Slurm
+    # reports (sinfo's A/I/O/T), or this machine's cores
+    if [[ $backend == slurm ]]; then
+        nkeys=$(sinfo -h -o %C 2>/dev/null | awk -F/ '{ n += $2 } END { print n + 0 }')
+        ((nkeys > 0)) || nkeys=1
+    else
+        nkeys=$cores
+    fi
+fi
 
 case $mode in
     twopass | singlepass) ;;
@@ -238,61 +278,4 @@ nframes=$(awk '$1 ~ /^-v/ || $1 == "rpict" || $1 == "rvu" || $1 == "rview" || $1
                END { print n + 0 }' "$view_path")
 ((nframes > 0)) || die "$view_path: no view lines"
 ((nframes >= 2)) || die "$view_path: one view only; a walk-through needs two frames at least"
-
-# ---- the output folder and its configuration ---------------------------------
-
-signature() { # the settings the outputs depend on, one a line
-    printf 'MODE=%s\nVIEW_PATH=%s\nSCENES=%s\nWIDTH=%s\nHEIGHT=%s\nOPTIONS=%s\n' \
-        "$mode" "$view_path" "${scenes[*]}" "$width" "$height" "${options[*]}"
-    if [[ $mode == twopass ]]; then
-        printf 'KEYFRAMES=%s\nSTOP_RATIO=%s\nBASE_RAYS=%s\n' "$nkeys" "$stop_ratio" "$base_rays"
-    fi
-}
-
-mkdir -p "$out"
-exec 9>"$out/.lock"
-flock -n 9 || die "another pipeline is running in $out"
-
-if [[ -f $out/config ]]; then
-    old=$(grep -E '^(MODE|VIEW_PATH|SCENES|WIDTH|HEIGHT|OPTIONS|KEYFRAMES|STOP_RATIO|BASE_RAYS)=' "$out/config" || true)
-    if [[ $old != "$(signature)" ]]; then
-        {
-            echo "pipeline: $out holds a run with another configuration:"
-            diff <(printf '%s\n' "$old") <(signature) | sed -n 's/^</  was/p; s/^>/  now/p' || true
-            echo "pipeline: choose another --out, or remove $out to start again"
-        } >&2
-        exit 2
-    fi
-fi
-config_tmp=$out/config.tmp.$$
-{
-    echo "# icgrid pipeline configuration: scripts/grid/pipeline --config $out/config"
-    echo "# repeats (or finishes) the run; flags given with it win."
-    signature
-    printf 'BACKEND=%s\nJOBS=%s\nTHREADS=%s\nOUT=%s\n' "$backend" "$jobs" "$threads" "$out"
-    [[ -z $bfm_region ]] || printf 'BFM_REGION=%s\n' "$bfm_region"
-} >"$config_tmp"
-mv -f "$config_tmp" "$out/config"
-
-mkdir -p "$out/frames" "$out/png" "$out/stats" "$out/logs"
-[[ $mode == twopass ]] && mkdir -p "$out/pass1"
-# Temporaries a killed job left behind (the tools write NAME.tmp.PID.N).
-find "$out" -maxdepth 2 -name '*.tmp.*' -type f -delete
-
-# Every job of a run uses one executable: a copy in the output folder (as a
-# grid job stages its binary), so rebuilding bin/icgrid during a run changes
-# nothing under it.
-icgrid_source=$icgrid
-mkdir -p "$out/bin"
-if ! cmp -s "$icgrid_source" "$out/bin/icgrid"; then
-    cp "$icgrid_source" "$out/bin/icgrid.tmp.$$"
-    chmod 755 "$out/bin/icgrid.tmp.$$"
-    mv -f "$out/bin/icgrid.tmp.$$" "$out/bin/icgrid"
-fi
-icgrid=$out/bin/icgrid
-for c in "${needed_commands[@]}"; do
-    "$icgrid" "$c" --help >/dev/null 2>&1 ||
-        die "the copy of $icgrid_source does not run '$c --help' (was it being rebuilt? run again)"
-done
-
 

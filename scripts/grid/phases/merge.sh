@@ -26,7 +26,14 @@ phase_merge() {
     if ((need_merge)); then
         rm -f "$merged_list"
         cmd=""
-        qadd "$icgrid" merge -o "$merged" --stats "$out/stats/merge.json" "${shards[@]}"
+        if ((backend_async)); then
+            # it runs after every pass-1 task, whatever became of them: the
+            # shards there are then, and a failed task costs its keyframe only
+            qadd "$here/backends/merge-existing.sh" "$icgrid" "$merged" "$out/stats/merge.json" "$merged_list" \
+                "${shards[@]}"
+        else
+            qadd "$icgrid" merge -o "$merged" --stats "$out/stats/merge.json" "${shards[@]}"
+        fi
         cmd+=" >"
         qadd "$out/logs/merge.log"
         add_job merge "$out/logs/merge.log" "${cmd# } 2>&1"
@@ -34,11 +41,17 @@ phase_merge() {
     ran[merge]=$need_merge
     skipped[merge]=$((1 - need_merge))
     backend_run merge "merge" "$((1 - need_merge))"
+    wall[merge]=$(elapsed "$t0" "$(now)")
+    # Frames name the merged cache they were rendered from by its checksum, so
+    # a merge that gives the same cache again leaves them valid; a merge
+    # still to come (an asynchronous backend) leaves it unknown, and every
+    # frame to render.
+    merged_sum=""
+    if ((need_merge && backend_async)); then
+        return 0
+    fi
     if ((need_merge)); then
         printf '%s\n' "${shards[@]##*/}" >"$merged_list"
     fi
-    wall[merge]=$(elapsed "$t0" "$(now)")
-    # Frames name the merged cache they were rendered from by its checksum, so
-    # a merge that gives the same cache again leaves them valid.
     merged_sum=$(sha256sum "$merged" | cut -d' ' -f1)
 }

@@ -16,7 +16,7 @@ phase_pass2() {
         stamp=$out/stats/frame_$kk.cache
         log=$out/logs/frame_$kk.log
         if [[ -s $st && -s $png ]] && frame_ok "$exr"; then
-            if [[ $mode == singlepass ]] || [[ -f $stamp && $(<"$stamp") == "$merged_sum" ]]; then
+            if [[ $mode == singlepass ]] || [[ -n $merged_sum && -f $stamp && $(<"$stamp") == "$merged_sum" ]]; then
                 done_before=$((done_before + 1))
                 continue
             fi
@@ -32,8 +32,11 @@ phase_pass2() {
         qadd "$log"
         cmd+=" 2>&1"
         if [[ $mode == twopass ]]; then
-            # The stamp: which merged cache the frame was rendered from.
-            cmd+=" && echo $merged_sum >"
+            # The stamp: which merged cache the frame was rendered from, as
+            # the job finds it (a Slurm run's merge may come after this line)
+            cmd+=" && sha256sum"
+            qadd "$merged"
+            cmd+=" | cut -d' ' -f1 >"
             qadd "$stamp.tmp.0"
             cmd+=" && mv -f"
             qadd "$stamp.tmp.0" "$stamp"

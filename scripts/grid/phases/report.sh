@@ -153,10 +153,15 @@ phase_report() {
                 printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "shard_$(pad "$k").icc" "$k" \
                     "$(jnum "$f" pixels_traced)" "$(jnum "$f" pixels)" "$(jnum "$f" hits "$top")" \
                     "$(jnum "$f" misses "$top")" "$(jnum "$f" ratio "$top")" "$(jnum "$f" records "$top")" "$(job_seconds "$f")" \
-                    "$(sed -n 's/.*"stopped"[[:space:]]*:[[:space:]]*"\([^"]*\)".*/\1/p' "$f")"
+                    "$(sed -n 's/.*"stopped"[[:space:]]*:[[:space:]]*"\([^"]*\)".*/\1/p' "$f" 2>/dev/null)"
             done
             echo
             echo "Merge: ${merge_line:-(no records line in logs/merge.log)}; \`merged.icc\` holds ${merged_records:-?} records."
+        # a Slurm run merges the shards there are (backends/merge-existing.sh)
+        if grep -q 'left out' "$out/logs/merge.log" 2>/dev/null; then
+            echo
+            grep '^merge: ' "$out/logs/merge.log" | sed 's/^/- /'
+        fi
             echo
             echo "Pass 2 (every frame from \`merged.icc\`; new records stay in the job):"
         else
