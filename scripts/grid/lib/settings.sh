@@ -150,8 +150,8 @@ esac
 # the Slurm backend's resources (docs/CLUSTER.md): CPUs a job are the threads
 slurm_partition=$(setting SLURM_PARTITION "")
 slurm_account=$(setting SLURM_ACCOUNT "")
-slurm_mem=$(setting SLURM_MEM 2G)
-slurm_time=$(setting SLURM_TIME 1:00:00)
+slurm_mem=$(setting SLURM_MEM "")
+slurm_time=$(setting SLURM_TIME "")
 array_limit=$(setting ARRAY_LIMIT "$jobs")
 retries=$(setting RETRIES 2)
 is_count "$array_limit" || die "--array-limit must be a positive whole number, not '$array_limit'"
@@ -259,6 +259,26 @@ for p in "$view_path" "${scenes[@]}" "$out"; do
     [[ $p != *[[:space:]]* ]] || die "paths with spaces are not supported: '$p'"
 done
 out=$(abspath "$out")
+
+# The Slurm jobs' memory and time limit, unless given: measured from the
+# statistics an earlier run left in the folder (a local run first, say, on
+# a few frames): twice the largest peak memory of a job (at least 512 MB) and
+# ten times the longest job (at least 10 minutes); without any, 2G and an hour.
+if [[ $backend == slurm && ( -z $slurm_mem || -z $slurm_time ) ]]; then
+    measured=$(cat "$out"/stats/frame_*.json "$out"/stats/prepass_*.json "$out"/stats/merge.json 2>/dev/null |
+        tr '\n' ' ' | grep -o '"peak_memory_bytes": *[0-9]*\|"seconds": *{[^}]*"total": *[0-9.]*' |
+        sed 's/.*"total"/"total"/' |
+        awk -F: '/peak/ { if ($2 > m) m = $2 } /total/ { if ($2 > t) t = $2 }
+                 END { if (m > 0) printf "%dM %d", (int(m * 2 / 1048576 / 64) + 1) * 64, int(t * 10 / 60) + 1 }' ||
+        true)
+    if [[ -n $measured ]]; then
+        read -r mem_m min_t <<<"$measured"
+        [[ -n $slurm_mem ]] || slurm_mem=$((${mem_m%M} < 512 ? 512 : ${mem_m%M}))M
+        [[ -n $slurm_time ]] || slurm_time=$((min_t < 10 ? 10 : min_t)):00
+    fi
+fi
+slurm_mem=${slurm_mem:-2G}
+slurm_time=${slurm_time:-1:00:00}
 
 # The icgrid executable.
 icgrid=${ICGRID:-$repo/bin/icgrid}
