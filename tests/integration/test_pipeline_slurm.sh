@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The pipeline through Slurm (scripts/grid/pipeline --backend slurm) on a
 # one-node cluster of this machine (scripts/grid/slurm-local.sh), against the
-# local backend on the same configuration: a six-frame walk into the Cornell
-# box at 32x24, two keyframes. Rendering with one thread a job is
-# deterministic, so every frame and the merged cache must come out identical;
-# the report gives the makespan; --status reads the run, and the same
-# submission again finds every job done and submits nothing.
+# local backend on the same configuration (scripts/grid/compare-backends.sh):
+# a six-frame walk into the Cornell box at 32x24, two keyframes. Rendering
+# with one thread a job is deterministic, so every frame and the merged
+# cache must come out identical, and the comparison's report gives both
+# makespans; --status reads the run, and the same submission again finds
+# every job done and submits nothing.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 : "${ICGRID:?set ICGRID to the icgrid executable}"
@@ -29,32 +30,23 @@ VF
 opts=(--keyframes 2 --jobs 2 --threads 1 -x 32 -y 24 -ab 1)
 scene=scenes/cornell/cornell.rad
 
-scripts/grid/pipeline --out "$tmp/local" "${opts[@]}" "$tmp/walk.vf" "$scene" >"$tmp/local.log" 2>&1 ||
-    fail "the local run failed: $(tail -n 3 "$tmp/local.log")"
-scripts/grid/pipeline --backend slurm --wait --out "$tmp/slurm" "${opts[@]}" "$tmp/walk.vf" "$scene" \
-    >"$tmp/slurm.log" 2>&1 || fail "the Slurm run failed: $(tail -n 5 "$tmp/slurm.log")"
-grep -q "submitted as Slurm job array" "$tmp/slurm.log" || fail "no job array submitted: $(cat "$tmp/slurm.log")"
+# both backends on the same configuration, compared (scripts/grid/compare-backends.sh)
+scripts/grid/compare-backends.sh --out "$tmp/cmp" "${opts[@]}" "$tmp/walk.vf" "$scene" >"$tmp/cmp.log" 2>&1 ||
+    fail "the comparison failed: $(tail -n 5 "$tmp/cmp.log")"
+grep -q "submitted as Slurm job array" "$tmp/cmp.log" || fail "no job array submitted: $(cat "$tmp/cmp.log")"
+grep -q "Frames identical: \*\*6 of 6\*\*" "$tmp/cmp/report.md" || fail "frames differ: $(cat "$tmp/cmp/report.md")"
+grep -q "merged cache: identical" "$tmp/cmp/report.md" || fail "the merged caches differ"
+grep -q "^| makespan (s) | [0-9.]* | [0-9.]* |" "$tmp/cmp/report.md" || fail "the report lacks the two makespans"
+grep -q "^Makespan: \*\*" "$tmp/cmp/slurm/report.md" || fail "the Slurm report gives no makespan"
+[[ -s $tmp/cmp/slurm/walk.mp4 || ! -x $(command -v ffmpeg) ]] || fail "no video"
+[[ $(cat "$tmp/cmp/slurm/slurm/status") == done ]] || fail "status is not done"
 
-cmp -s "$tmp/local/merged.icc" "$tmp/slurm/merged.icc" || fail "the merged caches differ"
-for f in "$tmp"/local/frames/frame_*.exr; do
-    g=$tmp/slurm/frames/$(basename "$f")
-    [[ -s $g ]] || fail "the Slurm run has no $(basename "$f")"
-    rmse=$("$ICGRID" diff "$f" "$g" | awk '$1 == "rmse" { print $2 }')
-    awk -v r="$rmse" 'BEGIN { exit !(r == 0) }' || fail "$(basename "$f") differs from the local one (rmse $rmse)"
-done
-grep -q "^Makespan: \*\*" "$tmp/slurm/report.md" || fail "the Slurm report gives no makespan"
-[[ -s $tmp/slurm/walk.mp4 || ! -x $(command -v ffmpeg) ]] || fail "no video"
-[[ $(cat "$tmp/slurm/slurm/status") == done ]] || fail "status is not done"
-
-status=$(scripts/grid/pipeline --status "$tmp/slurm") || fail "--status failed"
+status=$(scripts/grid/pipeline --status "$tmp/cmp/slurm") || fail "--status failed"
 grep -q "pass2 " <<<"$status" || fail "--status shows no pass 2: $status"
 
 # the same submission again: everything is there, nothing goes to Slurm
-scripts/grid/pipeline --config "$tmp/slurm/config" --wait >"$tmp/again.log" 2>&1 ||
+scripts/grid/pipeline --config "$tmp/cmp/slurm/config" --wait >"$tmp/again.log" 2>&1 ||
     fail "the second submission failed: $(tail -n 3 "$tmp/again.log")"
 grep -q "submitted as Slurm" "$tmp/again.log" && fail "the second submission submitted jobs: $(cat "$tmp/again.log")"
 
-local_s=$(sed -n 's/^makespan=//p' "$tmp/local/summary.txt")
-slurm_s=$(sed -n 's/^makespan_full=//p' "$tmp/slurm/summary.txt")
-echo "pipeline-slurm: every frame and the merged cache identical to the local run's; makespan local ${local_s} s," \
-    "Slurm ${slurm_s} s"
+echo "pipeline-slurm: $(tail -n 1 "$tmp/cmp.log")"
