@@ -5,7 +5,8 @@
 # (scancel) while it renders. The merge uses the shard that is left and says
 # which two it left out, the finishing job submits the missing frame again,
 # and the run ends with every frame, no partial file under frames/, and the
-# retry told in slurm/retries.
+# retry told in slurm/retries. Then a run whose pass-1 tasks all fail ends
+# failed, the merge and the finishing job saying why.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 : "${ICGRID:?set ICGRID to the icgrid executable}"
@@ -89,4 +90,22 @@ grep -q "shard_$damaged.icc does not verify" <<<"$merge_log" || fail "the merge 
 grep -q "1 of 3 shards merged, 2 left out" <<<"$merge_log" || fail "the merge did not merge the one shard left: $merge_log"
 grep -q "frame_0003" "$tmp/run/slurm/retries" || fail "no retry of frame 3 told: $(cat "$tmp/run/slurm/retries" 2>/dev/null)"
 grep -q "shard_$bad.icc is missing" "$tmp/run/report.md" || fail "the report does not tell the missing shard"
-echo "pipeline-slurm-faults: a failed and a damaged shard left out, the cancelled frame rendered again; every frame there"
+
+# every pass-1 task fails: the merge fails, saying so, and the run ends
+# failed with a message naming where to look, not with frames of no cache
+cat >"$tmp/icgrid-none" <<SH
+#!/usr/bin/env bash
+[[ \$1 == prepass && " \$* " == *" --cache-out "* ]] && exit 3
+exec "$real" "\$@"
+SH
+chmod +x "$tmp/icgrid-none"
+if ICGRID=$tmp/icgrid-none scripts/grid/pipeline --backend slurm --wait --out "$tmp/none" --keyframes 2 --jobs 2 \
+    --threads 1 -x 32 -y 24 -ab 1 "$tmp/walk.vf" scenes/cornell/cornell.rad >"$tmp/none.log" 2>&1; then
+    fail "a run without any shard succeeded"
+fi
+[[ $(cat "$tmp/none/slurm/status") == failed ]] || fail "a run without any shard did not end failed"
+grep -q "none of the 2 shards is there to merge" "$tmp/none/logs/merge.log" || fail "the merge did not say why"
+grep -q "no valid merged.icc" "$tmp"/none/logs/slurm/finish-*.log || fail "the finishing job did not say why"
+[[ -z $(find "$tmp/none/frames" -name '*.exr') ]] || fail "frames were rendered without a cache"
+echo "pipeline-slurm-faults: a failed and a damaged shard left out, the cancelled frame rendered again; every frame" \
+    "there; with no shard at all the run ends failed, saying why"
