@@ -39,7 +39,7 @@ grep -q "merged cache: identical" "$tmp/cmp/report.md" || fail "the merged cache
 grep -q "^| makespan (s) | [0-9.]* | [0-9.]* |" "$tmp/cmp/report.md" || fail "the report lacks the two makespans"
 grep -q "^Makespan: \*\*" "$tmp/cmp/slurm/report.md" || fail "the Slurm report gives no makespan"
 [[ -s $tmp/cmp/slurm/walk.mp4 || ! -x $(command -v ffmpeg) ]] || fail "no video"
-[[ $(cat "$tmp/cmp/slurm/slurm/status") == done ]] || fail "status is not done"
+[[ $(cat "$tmp/cmp/slurm/slurm/status") == "done" ]] || fail "status is not done"
 
 status=$(scripts/grid/pipeline --status "$tmp/cmp/slurm") || fail "--status failed"
 grep -q "pass2 " <<<"$status" || fail "--status shows no pass 2: $status"

@@ -77,7 +77,7 @@ for ((i = 0; i < 200; i++)); do
     [[ -n $state ]] && break
     sleep 0.5
 done
-[[ $state == done ]] || fail "the run ended '$state', not done"
+[[ $state == "done" ]] || fail "the run ended '$state', not done"
 
 for k in 0 1 2 3 4 5; do
     f=$tmp/run/frames/frame_$(printf '%04d' $k).exr

@@ -148,7 +148,7 @@ slurm_submit() {
     if ! slurm_submit_finish 0; then # nothing to submit: every job's output is there
         phase_evaluate
         phase_report
-        echo done >"$out/slurm/status"
+        echo "done" >"$out/slurm/status"
         return 0
     fi
     flock -u 9 # the finishing job takes the folder's lock
@@ -202,7 +202,7 @@ slurm_finish() {
     for p in keyframes pass1 merge pass2; do wall[$p]="–"; done
     phase_evaluate
     phase_report
-    echo done >"$out/slurm/status"
+    echo "done" >"$out/slurm/status"
 }
 
 backend_pipeline() {
