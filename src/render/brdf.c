@@ -130,19 +130,43 @@ void icg_extinction(const float c[3], float ext[3])
         ext[k] = c[k] < 1e-40f ? 100.0f : c[k] >= 1 ? 0.0f : -logf(c[k]);
 }
 
+void icg_extinguish(float c[3], const float ext[3], float distance)
+{
+    for (int k = 0; k < 3; k++)
+        if (ext[k] > 0)
+            c[k] *= isinf(distance) ? 0.0f : expf(-ext[k] * distance);
+}
+
+/* Of a dielectric or interface m: inside, its solid's medium; outside, an
+ * interface's outer one, a dielectric's air */
+static void media(const icg_material *m, float inside[3], float outside[3])
+{
+    icg_extinction(m->color, inside);
+    outside[0] = outside[1] = outside[2] = 0;
+    if (m->type == ICG_MAT_INTERFACE)
+        icg_extinction(m->color2, outside);
+}
+
+void icg_medium_arrived(const icg_material *m, bool front, const float ray_ext[3], float ext[3])
+{
+    if (m->type != ICG_MAT_DIELECTRIC && m->type != ICG_MAT_INTERFACE) {
+        memcpy(ext, ray_ext, 3 * sizeof *ext);
+        return;
+    }
+    float inside[3], outside[3];
+    media(m, inside, outside);
+    /* the solid's when hit from inside, the outer medium's when an
+     * interface is hit from outside, else the ray's own (a dielectric
+     * stands in air) */
+    memcpy(ext, !front ? inside : m->type == ICG_MAT_INTERFACE ? outside : ray_ext, 3 * sizeof *ext);
+}
+
 void icg_refract(const icg_material *m, bool front, const float dir[3], const float n[3], const float ray_ext[3],
                  icg_refraction *out)
 {
-    float inside[3], outside[3] = {0, 0, 0};
-    icg_extinction(m->color, inside);
-    if (m->type == ICG_MAT_INTERFACE)
-        icg_extinction(m->color2, outside);
-    /* the medium the ray came through: the solid's when it hits from
-     * inside, the outer medium's when it hits an interface from outside,
-     * else its own (a dielectric stands in air) */
-    const float *arrived = !front ? inside : m->type == ICG_MAT_INTERFACE ? outside : ray_ext;
-    memcpy(out->ext_arrived, arrived, sizeof out->ext_arrived);
-    memcpy(out->ext_reflected, arrived, sizeof out->ext_reflected);
+    float inside[3], outside[3];
+    media(m, inside, outside);
+    icg_medium_arrived(m, front, ray_ext, out->ext_arrived);
     memcpy(out->ext_through, front ? inside : outside, sizeof out->ext_through);
     double nratio = front ? (double)m->ior2 / m->ior : (double)m->ior / m->ior2; /* n_from / n_to */
     double cos1 = -((double)dir[0] * n[0] + (double)dir[1] * n[1] + (double)dir[2] * n[2]);

@@ -80,9 +80,9 @@ typedef struct {
     float refl;            /* Fresnel reflectance, both polarisations; 1: total internal reflection */
     float trans;           /* what the refracted ray carries: (1 - refl) (n_from / n_to)^2 */
     float dir[3];          /* the refracted direction (when trans > 0) */
-    float ext_arrived[3];  /* extinction along the way the ray came (inside: the solid's) */
+    float ext_arrived[3];  /* extinction along the way the ray came (inside: the solid's), which the
+                              reflected ray stays in */
     float ext_through[3];  /* of the medium the refracted ray enters */
-    float ext_reflected[3]; /* of the medium the reflected ray stays in */
 } icg_refraction;
 
 void icg_refract(const icg_material *m, bool front, const float dir[3], const float n[3], const float ray_ext[3],
@@ -90,5 +90,14 @@ void icg_refract(const icg_material *m, bool front, const float dir[3], const fl
 
 /* Extinction per unit distance of a medium of colour c (0 where c >= 1). */
 void icg_extinction(const float c[3], float ext[3]);
+
+/* The extinction along the way a ray of medium ray_ext came to a surface of
+ * m, hit on its front or from inside: icg_refraction's ext_arrived for a
+ * dielectric or interface (without the refraction), ray_ext for any other. */
+void icg_medium_arrived(const icg_material *m, bool front, const float ray_ext[3], float ext[3]);
+
+/* c dimmed by extinction ext over distance (an infinite one leaves nothing
+ * where ext > 0). */
+void icg_extinguish(float c[3], const float ext[3], float distance);
 
 #endif

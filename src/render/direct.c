@@ -106,82 +106,129 @@ static bool reaches_distant(const icg_integrator *in, int light, const float dir
     return dot3(dir, d->dir) >= d->cos_half_angle;
 }
 
-void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, int light, const float org[3],
-                              const float dir[3], float dist, float tr[3])
+bool icg_trans_passes_shadows(const icg_material *m)
+{
+    return m->type == ICG_MAT_TRANS && m->roughness <= 1e-6f && m->transmissivity > 0 && m->trans_specular > 0;
+}
+
+/* Whether a shadow ray goes on past the surface it hit straight on (glass,
+ * a smooth trans, an illum whose alternate is glass or void); tr takes
+ * what gets through. */
+static bool see_through(const icg_integrator *in, const icg_hit *h, const float dir[3], float tr[3])
+{
+    const icg_material *m = &in->materials[h->material];
+    if (m->type == ICG_MAT_ILLUM) /* another light's illum: its alternate material, or nothing */
+        m = m->alternate >= 0 ? &in->materials[m->alternate] : NULL;
+    float cos_i = fabsf(dot3(dir, h->geo_normal));
+    if (m && m->type == ICG_MAT_TRANS) {
+        /* Radiance lets shadow rays through a smooth trans only, with what
+         * goes straight through at their incidence (normal.c) */
+        if (!icg_trans_passes_shadows(m))
+            return false;
+        float rspec = m->specularity;
+        if (rspec >= ICG_FRESNEL_THRESHOLD)
+            rspec += icg_fresnel_estimate(fmaxf(cos_i, 1e-3f)) * (1 - rspec);
+        float tspec = m->transmissivity * (1 - rspec) * m->trans_specular;
+        for (int k = 0; k < 3; k++)
+            tr[k] *= m->color[k] * tspec;
+        return true;
+    }
+    if (m && m->type != ICG_MAT_GLASS)
+        return false;
+    float refl[3], t[3] = {1, 1, 1};
+    if (m)
+        icg_glass_coefficients(m, cos_i, refl, t);
+    for (int k = 0; k < 3; k++)
+        tr[k] *= t[k];
+    return true;
+}
+
+void icg_shadow_ray_start(const icg_path *path, const float org[3], const float dir[3], float dist,
+                          icg_shadow_ray *r)
+{
+    memcpy(r->p, org, sizeof r->p);
+    memcpy(r->d, dir, sizeof r->d);
+    r->dist = dist;
+    r->ext[0] = r->ext[1] = r->ext[2] = 0;
+    r->bent = false;
+    /* blind to what the ray from the point was blind to (Radiance's shadow
+     * rays inherit the clipset) */
+    memset(&r->clip, 0, sizeof r->clip);
+    if (path->clip)
+        r->clip = *path->clip;
+}
+
+icg_shadow_end icg_shadow_follow(const icg_integrator *in, icg_path *path, int light, int mirror, icg_shadow_ray *r,
+                                 float tr[3], icg_hit *at)
 {
     path->counts->shadow++;
-    tr[0] = tr[1] = tr[2] = 1;
-    if (!in->has_see_through) {
-        if (icg_scene_occluded(in->scene, org, dir, 0, dist))
-            tr[0] = tr[1] = tr[2] = 0;
-        return;
-    }
-    /* passing glass and trans straight on; refracted by a dielectric, as
-     * Radiance's shadow rays are, after which the ray must find the light
-     * wherever it meets it */
-    float p[3] = {org[0], org[1], org[2]}, d[3] = {dir[0], dir[1], dir[2]}, ext[3] = {0, 0, 0};
-    bool bent = false;
-    /* blind to what the ray from the point was blind to (Radiance's shadow
-     * rays inherit the clipset), and antimatter on the way changes that */
-    icg_clipset clip = {0};
-    if (path->clip)
-        clip = *path->clip;
+    if (!in->has_see_through && mirror < 0 && !r->bent)
+        return icg_scene_occluded(in->scene, r->p, r->d, 0, r->dist) ? ICG_SHADOW_BLOCKED : ICG_SHADOW_ARRIVED;
     for (int pass = 0; pass < 64; pass++) {
         icg_hit h;
-        if (!icg_scene_intersect(in->scene, p, d, 0, bent ? INFINITY : dist, &h)) {
+        if (!icg_scene_intersect(in->scene, r->p, r->d, 0, r->bent ? INFINITY : r->dist, &h)) {
             /* straight on: through to the sample; bent: out of the scene,
              * which is the light only for a distant one in that direction */
-            float way = bent ? INFINITY : dist;
-            bool arrived = !bent || reaches_distant(in, light, d);
-            for (int k = 0; k < 3; k++)
-                tr[k] *= !arrived ? 0.0f : ext[k] > 0 ? (isinf(way) ? 0.0f : expf(-ext[k] * way)) : 1.0f;
-            return;
-        }
-        if (bent && h.light == light) {
-            for (int k = 0; k < 3; k++)
-                tr[k] *= expf(-ext[k] * h.t);
-            return;
+            if (r->bent && !reaches_distant(in, light, r->d))
+                return ICG_SHADOW_BLOCKED;
+            icg_extinguish(tr, r->ext, r->bent ? INFINITY : r->dist);
+            return ICG_SHADOW_ARRIVED;
         }
         const icg_material *m = &in->materials[h.material];
+        float seg[3]; /* the medium of the way to h */
+        icg_medium_arrived(m, h.front, r->ext, seg);
+        icg_extinguish(tr, seg, h.t);
+        if (r->bent && h.light == light)
+            return ICG_SHADOW_ARRIVED;
         bool unseen = false;
         if (m->type == ICG_MAT_ANTIMATTER) {
-            if (icg_clip_antimatter(&clip, m, h.front))
+            if (icg_clip_antimatter(&r->clip, m, h.front))
                 m = &in->materials[h.material = m->alternate]; /* the wall of a hole */
             else
                 unseen = true;
-        } else if (in->has_antimatter && icg_clip_hides(&clip, h.material)) {
-            icg_clip_pass(&clip, h.material, h.front);
+        } else if (in->has_antimatter && icg_clip_hides(&r->clip, h.material)) {
+            icg_clip_pass(&r->clip, h.material, h.front);
             unseen = true;
         }
-        if (unseen) {
-            for (int k = 0; k < 3; k++)
-                tr[k] *= ext[k] > 0 ? expf(-ext[k] * h.t) : 1.0f;
-        } else if (m->type == ICG_MAT_DIELECTRIC || m->type == ICG_MAT_INTERFACE) {
-            float n[3], sign = h.front ? 1.0f : -1.0f;
-            for (int k = 0; k < 3; k++)
-                n[k] = sign * h.geo_normal[k];
-            icg_refraction rf;
-            icg_refract(m, h.front, d, n, ext, &rf);
-            for (int k = 0; k < 3; k++)
-                tr[k] *= rf.trans * expf(-rf.ext_arrived[k] * h.t);
-            if (!(rf.trans > 0))
-                return;
-            bent = bent || dot3(rf.dir, d) < 1 - 1e-6f;
-            memcpy(d, rf.dir, sizeof d);
-            memcpy(ext, rf.ext_through, sizeof ext);
-        } else {
-            for (int k = 0; k < 3; k++)
-                tr[k] *= ext[k] > 0 ? expf(-ext[k] * h.t) : 1.0f;
-            if (!icg_see_through(in, &h, d, tr))
-                break;
+        if (!unseen) {
+            if (mirror >= 0 && icg_scene_hit_on_mirror(in->scene, mirror, &h)) {
+                *at = h;
+                return ICG_SHADOW_AT_MIRROR;
+            }
+            if (m->type == ICG_MAT_DIELECTRIC || m->type == ICG_MAT_INTERFACE) {
+                float n[3], sign = h.front ? 1.0f : -1.0f;
+                for (int k = 0; k < 3; k++)
+                    n[k] = sign * h.geo_normal[k];
+                icg_refraction rf;
+                icg_refract(m, h.front, r->d, n, r->ext, &rf);
+                if (!(rf.trans > 0))
+                    return ICG_SHADOW_BLOCKED;
+                for (int k = 0; k < 3; k++)
+                    tr[k] *= rf.trans;
+                r->bent = r->bent || dot3(rf.dir, r->d) < 1 - 1e-6f;
+                memcpy(r->d, rf.dir, sizeof r->d);
+                memcpy(r->ext, rf.ext_through, sizeof r->ext);
+            } else if (!see_through(in, &h, r->d, tr)) {
+                return ICG_SHADOW_BLOCKED;
+            }
         }
         for (int k = 0; k < 3; k++)
-            p[k] = h.pos[k] + in->offset * d[k];
-        dist -= h.t + in->offset;
-        if (!bent && dist <= 0)
-            return;
+            r->p[k] = h.pos[k] + in->offset * r->d[k];
+        r->dist -= h.t + in->offset;
+        if (!r->bent && r->dist <= 0)
+            return ICG_SHADOW_ARRIVED;
     }
-    tr[0] = tr[1] = tr[2] = 0;
+    return ICG_SHADOW_BLOCKED;
+}
+
+void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, int light, const float org[3],
+                              const float dir[3], float dist, float tr[3])
+{
+    icg_shadow_ray r;
+    icg_shadow_ray_start(path, org, dir, dist, &r);
+    tr[0] = tr[1] = tr[2] = 1;
+    if (icg_shadow_follow(in, path, light, -1, &r, tr, NULL) != ICG_SHADOW_ARRIVED)
+        tr[0] = tr[1] = tr[2] = 0;
 }
 
 /* Correlated multi-jittered positions (Chiu, Shirley and Wang 1994; Kensler
@@ -231,13 +278,14 @@ static void jitter(const icg_integrator *in, icg_path *path, const icg_direct_qu
     *jv = 0.5f + dj * (b - 0.5f);
 }
 
-/* A point of piece (iu, iv) of src seen from the point, its direction in
- * the world; *spot the spotlight's factor, false outside the cone. */
-static bool sample_piece(const icg_integrator *in, const source *src, int iu, int iv, float ju, float jv,
-                         icg_light_sample *ls, float *spot)
+/* A point of piece (iu, iv) of src cut ku x kv, seen from the point, its
+ * direction in the world; *spot the spotlight's factor, false outside the
+ * cone. */
+static bool sample_piece(const icg_integrator *in, const source *src, int ku, int kv, int iu, int iv, float ju,
+                         float jv, icg_light_sample *ls, float *spot)
 {
     *spot = 1;
-    if (!icg_light_sample_piece(in->scene, src->light, src->from, src->ku, src->kv, iu, iv, ju, jv, ls) ||
+    if (!icg_light_sample_piece(in->scene, src->light, src->from, ku, kv, iu, iv, ju, jv, ls) ||
         !(ls->solid_angle > 0))
         return false;
     if (src->emitter->spot) { /* Radiance's spotout() and its focus: as if the light stood farther back */
@@ -289,7 +337,7 @@ static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_d
     pc->state = 1;
     pc->share = pc->spec = 0;
     float spot;
-    if (!sample_piece(in, src, iu, iv, ju, jv, &ls, &spot))
+    if (!sample_piece(in, src, src->ku, src->kv, iu, iv, ju, jv, &ls, &spot))
         return;
     float cos_i = dot3(ls.dir, sf->ns), cos_g = dot3(ls.dir, sf->ng);
     pc->back = cos_i < 0 && cos_g < 0 && sf->below;
@@ -382,11 +430,9 @@ static bool corners_agree(const icg_integrator *in, icg_path *path, const source
 {
     static const float at[4][2] = {{0.001f, 0.001f}, {0.999f, 0.001f}, {0.001f, 0.999f}, {0.999f, 0.999f}};
     for (int c = 0; c < 4; c++) {
-        source whole = *src; /* the light uncut */
-        whole.ku = whole.kv = 1;
-        icg_light_sample ls;
+        icg_light_sample ls; /* at a corner of the light uncut */
         float spot;
-        if (!sample_piece(in, &whole, 0, 0, at[c][0], at[c][1], &ls, &spot) || dot3(ls.dir, sf->ns) <= 0 ||
+        if (!sample_piece(in, src, 1, 1, 0, 0, at[c][0], at[c][1], &ls, &spot) || dot3(ls.dir, sf->ns) <= 0 ||
             dot3(ls.dir, sf->ng) <= 0)
             continue;
         float dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - in->offset, tr[3];
@@ -451,7 +497,8 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
         if (!(pc->share > 0) && !(pc->spec > 0))
             return;
         source_shadow(in, path, src, pc->back ? sf->below : above, pc->dir, pc->dist, pc->tr);
-        const float *diffuse = pc->back ? sf->tdiffuse : sf->diffuse, *spec = pc->back ? sf->tspec_color : sf->spec_color;
+        const float *diffuse = pc->back ? sf->tdiffuse : sf->diffuse;
+        const float *spec = pc->back ? sf->tspec_color : sf->spec_color;
         for (int k = 0; k < 3; k++)
             out[k] += radiance[k] * pc->tr[k] * (diffuse[k] / PI_F * pc->share + spec[k] * pc->spec);
         return;
@@ -522,11 +569,9 @@ static double probe(const icg_integrator *in, const source *src, const icg_surfa
     *lobe = *behind = 0;
     for (int side = 1; side <= 2 && !(share > 0) && !(*behind > 0); side++)
         for (int i = 0; i < side * side; i++) {
-            source cut = *src;
-            cut.ku = cut.kv = side;
             icg_light_sample ls;
             float spot;
-            if (!sample_piece(in, &cut, i % side, i / side, 0.5f, 0.5f, &ls, &spot))
+            if (!sample_piece(in, src, side, side, i % side, i / side, 0.5f, 0.5f, &ls, &spot))
                 continue;
             float cos_i = dot3(ls.dir, sf->ns);
             if (cos_i < 0 && sf->below)

@@ -50,16 +50,38 @@ void icg_direct_scratch_free(icg_direct_scratch *scratch);
 void icg_direct_light(const icg_integrator *in, icg_path *path, const float above[3], const icg_surface *sf,
                       const icg_direct_query *q, float out[3]);
 
-/* Fraction of light `light` that gets from org to org + dist*dir: 0 when
- * blocked, the product of glass and trans transmittances along the way
- * otherwise; a dielectric refracts the ray (and its colour absorbs), after
- * which it counts only if it meets the light itself. */
+/* A shadow ray on its way to its light: where it is and goes, what is left
+ * of the way to the light sample, the medium it is in, whether a dielectric
+ * has bent it (then it must meet the light itself), what it is blind to. */
+typedef struct {
+    float p[3], d[3];
+    float dist;
+    float ext[3];
+    bool bent;
+    icg_clipset clip;
+} icg_shadow_ray;
+
+typedef enum { ICG_SHADOW_ARRIVED, ICG_SHADOW_BLOCKED, ICG_SHADOW_AT_MIRROR } icg_shadow_end;
+
+/* r leaving org along dir, dist to the light sample, blind to what the ray
+ * being shaded (path->clip) is blind to. */
+void icg_shadow_ray_start(const icg_path *path, const float org[3], const float dir[3], float dist,
+                          icg_shadow_ray *r);
+
+/* Follows r on towards light `light` past what lets light through: glass
+ * and a smooth trans straight on, a dielectric refracting it (its colour
+ * absorbing along the way), what antimatter hides; tr is multiplied by
+ * what gets through. It ends ARRIVED, BLOCKED, or (mirror >= 0) AT_MIRROR
+ * when the first surface that stops it is that mirror, whose hit *at is
+ * then: a virtual source's ray reflects there and goes on (virtual.c). */
+icg_shadow_end icg_shadow_follow(const icg_integrator *in, icg_path *path, int light, int mirror, icg_shadow_ray *r,
+                                 float tr[3], icg_hit *at);
+
+/* The fraction of light `light` that gets from org to org + dist*dir, as
+ * icg_shadow_follow finds it: 0 when blocked. */
 void icg_shadow_transmittance(const icg_integrator *in, icg_path *path, int light, const float org[3],
                               const float dir[3], float dist, float tr[3]);
 
-/* Whether a shadow ray passes the surface it hit (glass, an illum whose
- * alternate is glass or void); tr is multiplied by what gets through. */
-bool icg_see_through(const icg_integrator *in, const icg_hit *hit, const float dir[3], float tr[3]);
 /* Whether shadow rays pass a `trans` (smooth, with a straight-through part). */
 bool icg_trans_passes_shadows(const icg_material *m);
 

@@ -114,82 +114,70 @@ static ray_state specular_child(const ray_state *st, float coefficient, bool see
     return c;
 }
 
+/* One pure specular branch: the ray from org along d, carrying coef, whose
+ * share of the pixel's weight is `weight`; not traced when that falls
+ * below -lw, nor, for a reflection, past -lr. It sees what the ray before it
+ * saw, in the medium ext (NULL: the same as before). */
+static void specular_branch(const icg_integrator *in, icg_path *path, const ray_state *st, const float org[3],
+                            const float d[3], const float coef[3], float weight, bool reflects, const float *ext,
+                            float out[3])
+{
+    if (reflects && st->reflections >= in->opt->max_reflections)
+        return;
+    ray_state child = specular_child(st, weight, st->count_emitters, reflects);
+    if (ext)
+        memcpy(child.ext, ext, sizeof child.ext);
+    if (!(child.weight >= MIN_BRANCH_WEIGHT))
+        return;
+    float tmp[3];
+    path->counts->specular++;
+    trace(in, path, org, d, &child, tmp, NULL);
+    for (int k = 0; k < 3; k++)
+        out[k] += coef[k] * tmp[k];
+}
+
 /* Past a diffuse bounce a mirror's images of light sources are not
  * counted, as in Radiance: a planar mirror's arrive through its virtual
  * sources (-dr, virtual.c), a curved mirror's are dropped. */
 static void shade_mirror(const icg_integrator *in, icg_path *path, const float dir[3], const float ns[3],
                          const float above[3], const icg_material *m, const ray_state *st, float out[3])
 {
-    ray_state child = specular_child(st, icg_luminance_f(m->color), st->count_emitters, true);
-    if (!(child.weight >= MIN_BRANCH_WEIGHT))
-        return;
-    float r[3], tmp[3];
+    float r[3];
     reflect(dir, ns, r);
-    path->counts->specular++;
-    trace(in, path, above, r, &child, tmp, NULL);
-    for (int k = 0; k < 3; k++)
-        out[k] += m->color[k] * tmp[k];
+    specular_branch(in, path, st, above, r, m->color, icg_luminance_f(m->color), true, NULL, out);
 }
 
-/* Both branches, as Radiance traces them: one random branch would be noise
- * that changes from frame to frame. */
+/* Glass and the refracting solids trace both branches, as Radiance does:
+ * one random branch would be noise that changes from frame to frame. */
 static void shade_glass(const icg_integrator *in, icg_path *path, const float dir[3], const icg_hit *hit,
                         const float ng[3], const float ns[3], const float above[3], const icg_material *m,
                         const ray_state *st, float out[3])
 {
-    float refl[3], trans[3], wo[3] = {-dir[0], -dir[1], -dir[2]}, tmp[3];
+    float refl[3], trans[3], wo[3] = {-dir[0], -dir[1], -dir[2]}, r[3], below[3];
     icg_glass_coefficients(m, dot3(wo, ns), refl, trans);
-    ray_state reflected = specular_child(st, icg_luminance_f(refl), st->count_emitters, true);
-    if (reflected.weight >= MIN_BRANCH_WEIGHT && st->reflections < in->opt->max_reflections) {
-        float r[3];
-        reflect(dir, ns, r);
-        path->counts->specular++;
-        trace(in, path, above, r, &reflected, tmp, NULL);
-        for (int k = 0; k < 3; k++)
-            out[k] += refl[k] * tmp[k];
-    }
-    ray_state through = specular_child(st, icg_luminance_f(trans), st->count_emitters, false);
-    if (through.weight >= MIN_BRANCH_WEIGHT) {
-        float below[3];
-        offset_point(hit->pos, ng, -in->offset, below);
-        path->counts->specular++;
-        trace(in, path, below, dir, &through, tmp, NULL);
-        for (int k = 0; k < 3; k++)
-            out[k] += trans[k] * tmp[k];
-    }
+    reflect(dir, ns, r);
+    specular_branch(in, path, st, above, r, refl, icg_luminance_f(refl), true, NULL, out);
+    offset_point(hit->pos, ng, -in->offset, below);
+    specular_branch(in, path, st, below, dir, trans, icg_luminance_f(trans), false, NULL, out);
 }
 
 /* A dielectric or interface (Radiance's dielectric.c): the reflected and
- * the refracted ray, both traced as glass's are; light dies away inside by
- * the solid's colour per unit distance (trace() applies it to the way a ray
- * came, with the extinction the hit says that way had). A refracted ray
- * does not count for -lr, as in Radiance. */
+ * the refracted ray; light dies away inside by the solid's colour per unit
+ * distance (trace() applies it to the way a ray came, with the extinction
+ * the hit says that way had). A refracted ray does not count for -lr, as
+ * in Radiance. */
 static void shade_dielectric(const icg_integrator *in, icg_path *path, const float dir[3], const icg_hit *hit,
                              const float ng[3], const float ns[3], const float above[3], const icg_material *m,
                              const ray_state *st, float out[3])
 {
     icg_refraction rf;
     icg_refract(m, hit->front, dir, ns, st->ext, &rf);
-    float tmp[3];
-    ray_state reflected = specular_child(st, rf.refl, st->count_emitters, true);
-    memcpy(reflected.ext, rf.ext_reflected, sizeof reflected.ext);
-    if (reflected.weight >= MIN_BRANCH_WEIGHT && st->reflections < in->opt->max_reflections) {
-        float r[3];
-        reflect(dir, ns, r);
-        path->counts->specular++;
-        trace(in, path, above, r, &reflected, tmp, NULL);
-        for (int k = 0; k < 3; k++)
-            out[k] += rf.refl * tmp[k];
-    }
-    ray_state through = specular_child(st, rf.trans, st->count_emitters, false);
-    memcpy(through.ext, rf.ext_through, sizeof through.ext);
-    if (rf.trans > 0 && through.weight >= MIN_BRANCH_WEIGHT) {
-        float below[3];
+    float r[3], below[3], refl[3] = {rf.refl, rf.refl, rf.refl}, trans[3] = {rf.trans, rf.trans, rf.trans};
+    reflect(dir, ns, r);
+    specular_branch(in, path, st, above, r, refl, rf.refl, true, rf.ext_arrived, out);
+    if (rf.trans > 0) {
         offset_point(hit->pos, ng, -in->offset, below);
-        path->counts->specular++;
-        trace(in, path, below, rf.dir, &through, tmp, NULL);
-        for (int k = 0; k < 3; k++)
-            out[k] += rf.trans * tmp[k];
+        specular_branch(in, path, st, below, rf.dir, trans, rf.trans, false, rf.ext_through, out);
     }
 }
 
@@ -330,21 +318,6 @@ static void shade_glossy(const icg_integrator *in, icg_path *path, const float n
         out[k] += rspec * spec_color[k] * sum[k] / (float)over;
 }
 
-/* The straight-through ray of a smooth `trans`, from the back of the
- * surface: a pure specular event, so it sees what the ray before it saw. */
-static void shade_straight_through(const icg_integrator *in, icg_path *path, const float dir[3],
-                                   const float below[3], const float coef[3], const ray_state *st, float out[3])
-{
-    ray_state child = specular_child(st, icg_luminance_f(coef), st->count_emitters, false);
-    if (!(child.weight >= MIN_BRANCH_WEIGHT))
-        return;
-    float tmp[3];
-    path->counts->specular++;
-    trace(in, path, below, dir, &child, tmp, NULL);
-    for (int k = 0; k < 3; k++)
-        out[k] += coef[k] * tmp[k];
-}
-
 /* plastic, metal and trans (Radiance normal.c): a diffuse part, a
  * specular part (a mirror direction when smooth, else a lobe), and for
  * trans what goes through: diffusely (light and indirect light from the
@@ -409,7 +382,8 @@ static void shade_normal(const icg_integrator *in, icg_path *path, const float d
         shade_indirect(in, path, hit, bg, bs, below, ambient_back, st, out);
     }
     if (tspec > 1e-6f && pure) {
-        shade_straight_through(in, path, dir, below, tspec_color, st, out);
+        /* the straight-through ray, from the back: a pure specular event */
+        specular_branch(in, path, st, below, dir, tspec_color, icg_luminance_f(tspec_color), false, NULL, out);
     } else if (sampled_through) {
         through_lobe t = {dir, &lobe};
         shade_glossy(in, path, ng, wo, below, m->color, tspec, NULL, &t, st, out);
@@ -418,15 +392,12 @@ static void shade_normal(const icg_integrator *in, icg_path *path, const float d
         if (sampled) {
             shade_glossy(in, path, ng, wo, above, spec_color, rspec, &lobe, NULL, st, out);
         } else if (!glossy) { /* a faint rough lobe was taken with the indirect light above */
-            ray_state child = specular_child(st, rspec, st->count_emitters, true);
-            float wi[3], tmp[3];
+            float wi[3], coef[3];
             reflect(dir, ns, wi);
-            if (child.weight >= MIN_BRANCH_WEIGHT && dot3(wi, ng) > 0) {
-                path->counts->specular++;
-                trace(in, path, above, wi, &child, tmp, NULL);
-                for (int k = 0; k < 3; k++)
-                    out[k] += rspec * spec_color[k] * tmp[k];
-            }
+            for (int k = 0; k < 3; k++)
+                coef[k] = rspec * spec_color[k];
+            if (dot3(wi, ng) > 0)
+                specular_branch(in, path, st, above, wi, coef, rspec, true, NULL, out);
         }
     }
 }
@@ -486,8 +457,7 @@ static void shade(const icg_integrator *in, icg_path *path, const float dir[3], 
     if (st->depth >= MAX_DEPTH)
         return;
     if (m->type == ICG_MAT_MIRROR) {
-        if (st->reflections < in->opt->max_reflections)
-            shade_mirror(in, path, dir, ns, above, m, st, out);
+        shade_mirror(in, path, dir, ns, above, m, st, out);
     } else if (m->type == ICG_MAT_GLASS) {
         shade_glass(in, path, dir, hit, ng, ns, above, m, st, out);
     } else if (m->type == ICG_MAT_DIELECTRIC || m->type == ICG_MAT_INTERFACE) {
@@ -500,21 +470,11 @@ static void shade(const icg_integrator *in, icg_path *path, const float dir[3], 
 /* What the way to `hit` took of out: the medium's extinction, which a
  * dielectric hit from inside says is its own (and an interface hit from
  * outside, its outer medium's), as Radiance's m_dielectric sets it. */
-static void absorb(const icg_integrator *in, const float dir[3], const icg_hit *hit, const ray_state *st,
-                   float out[3])
+static void absorb(const icg_integrator *in, const icg_hit *hit, const ray_state *st, float out[3])
 {
-    const icg_material *m = &in->materials[hit->material];
     float ext[3];
-    if (m->type == ICG_MAT_DIELECTRIC || m->type == ICG_MAT_INTERFACE) {
-        icg_refraction rf;
-        icg_refract(m, hit->front, dir, hit->geo_normal, st->ext, &rf);
-        memcpy(ext, rf.ext_arrived, sizeof ext);
-    } else {
-        memcpy(ext, st->ext, sizeof ext);
-    }
-    for (int k = 0; k < 3; k++)
-        if (ext[k] > 0)
-            out[k] *= expf(-ext[k] * hit->t);
+    icg_medium_arrived(&in->materials[hit->material], hit->front, st->ext, ext);
+    icg_extinguish(out, ext, hit->t);
 }
 
 /* Antimatter and what it hides (Radiance's m_clip and raycont): from the
@@ -557,14 +517,18 @@ static bool settle(const icg_integrator *in, const float dir[3], icg_hit *hit, r
 static void trace(const icg_integrator *in, icg_path *path, const float org[3], const float dir[3],
                   const ray_state *st_in, float out[3], float *distance)
 {
-    ray_state local = *st_in, *st = &local; /* settle() changes what the ray is blind to */
+    const ray_state *st = st_in;
+    ray_state local; /* settle() changes what the ray is blind to */
     icg_hit hit;
-    bool in_medium = st->ext[0] > 0 || st->ext[1] > 0 || st->ext[2] > 0;
-    if (!icg_scene_intersect(in->scene, org, dir, 0, INFINITY, &hit) ||
-        (in->has_antimatter && !settle(in, dir, &hit, st))) {
+    bool found = icg_scene_intersect(in->scene, org, dir, 0, INFINITY, &hit);
+    if (found && in->has_antimatter) {
+        local = *st_in;
+        st = &local;
+        found = settle(in, dir, &hit, &local);
+    }
+    if (!found) {
         icg_scene_background(in->scene, dir, st->count_emitters, out);
-        for (int k = 0; in_medium && k < 3; k++) /* an endless way through a medium */
-            out[k] *= st->ext[k] > 0 ? 0.0f : 1.0f;
+        icg_extinguish(out, st->ext, INFINITY); /* an endless way through a medium */
         if (distance)
             *distance = INFINITY;
         return;
@@ -572,7 +536,7 @@ static void trace(const icg_integrator *in, icg_path *path, const float org[3], 
     if (distance)
         *distance = hit.t;
     shade(in, path, dir, &hit, st, out);
-    absorb(in, dir, &hit, st, out);
+    absorb(in, &hit, st, out);
 }
 
 void icg_integrator_camera(const icg_integrator *in, icg_path *path, const float org[3], const float dir[3],
@@ -598,7 +562,7 @@ void icg_integrator_camera(const icg_integrator *in, icg_path *path, const float
     }
     hit = &seen;
     shade(in, path, dir, hit, &st, radiance);
-    absorb(in, dir, hit, &st, radiance);
+    absorb(in, hit, &st, radiance);
     if (first) {
         const icg_material *m = &in->materials[hit->material];
         float sign = hit->front ? 1.0f : -1.0f;

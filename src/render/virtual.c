@@ -79,81 +79,31 @@ bool icg_virtual_reaches(const icg_integrator *in, const icg_virtual *v, const f
     return dot3(x, x) <= reach * reach;
 }
 
-/* Whether a shadow ray may pass the surface `h` (glass, an illum with a
- * see-through alternate); tr takes its transmittance. */
-bool icg_trans_passes_shadows(const icg_material *m)
-{
-    return m->type == ICG_MAT_TRANS && m->roughness <= 1e-6f && m->transmissivity > 0 && m->trans_specular > 0;
-}
-
-bool icg_see_through(const icg_integrator *in, const icg_hit *h, const float dir[3], float tr[3])
-{
-    const icg_material *m = &in->materials[h->material];
-    if (m->type == ICG_MAT_ILLUM) /* another light's illum: its alternate material, or nothing */
-        m = m->alternate >= 0 ? &in->materials[m->alternate] : NULL;
-    if (m && m->type == ICG_MAT_TRANS) {
-        /* Radiance lets shadow rays through a smooth trans only, with what
-         * goes straight through at their incidence (normal.c) */
-        if (!icg_trans_passes_shadows(m))
-            return false;
-        float rspec = m->specularity;
-        if (rspec >= ICG_FRESNEL_THRESHOLD)
-            rspec += icg_fresnel_estimate(fmaxf(fabsf(dot3(dir, h->geo_normal)), 1e-3f)) * (1 - rspec);
-        float tspec = m->transmissivity * (1 - rspec) * m->trans_specular;
-        for (int k = 0; k < 3; k++)
-            tr[k] *= m->color[k] * tspec;
-        return true;
-    }
-    if (m && m->type != ICG_MAT_GLASS)
-        return false; /* a dielectric bends the ray: icg_shadow_transmittance follows it */
-    float refl[3], t[3] = {1, 1, 1};
-    if (m)
-        icg_glass_coefficients(m, fabsf(dot3(dir, h->geo_normal)), refl, t);
-    for (int k = 0; k < 3; k++)
-        tr[k] *= t[k];
-    return true;
-}
-
 void icg_virtual_transmittance(const icg_integrator *in, icg_path *path, const icg_virtual *v, int first,
                                const float org[3], const float dir[3], float dist, float tr[3])
 {
-    float p[3], d[3];
-    memcpy(p, org, sizeof p);
-    memcpy(d, dir, sizeof d);
+    icg_shadow_ray r;
+    icg_shadow_ray_start(path, org, dir, dist, &r);
     tr[0] = tr[1] = tr[2] = 1;
     for (int i = first; i < v->relays; i++) {
         const icg_mirror *m = &in->mirrors[v->mirror[i]];
         icg_hit h;
-        bool found = false;
-        if (dot3(d, m->normal) < 0) /* towards its reflecting side */
-            for (int pass = 0; pass < 16; pass++) {
-                path->counts->shadow++;
-                if (!icg_scene_intersect(in->scene, p, d, 0, dist, &h))
-                    break;
-                if ((found = icg_scene_hit_on_mirror(in->scene, v->mirror[i], &h)))
-                    break;
-                if (!icg_see_through(in, &h, d, tr))
-                    break;
-                for (int k = 0; k < 3; k++)
-                    p[k] = h.pos[k] + in->offset * d[k];
-                dist -= h.t + in->offset;
-            }
-        if (!found) {
+        /* towards the mirror's reflecting side, and meeting it first */
+        if (!(dot3(r.d, m->normal) < 0) ||
+            icg_shadow_follow(in, path, v->light, v->mirror[i], &r, tr, &h) != ICG_SHADOW_AT_MIRROR) {
             tr[0] = tr[1] = tr[2] = 0;
             return;
         }
         const float *c = in->materials[m->material].color;
         for (int k = 0; k < 3; k++) {
             tr[k] *= c[k];
-            p[k] = h.pos[k] + in->offset * m->normal[k];
+            r.p[k] = h.pos[k] + in->offset * m->normal[k];
         }
-        reflect(m, false, d, d);
-        dist -= h.t;
+        reflect(m, false, r.d, r.d);
+        r.dist -= h.t;
     }
-    float rest[3];
-    icg_shadow_transmittance(in, path, v->light, p, d, dist, rest);
-    for (int k = 0; k < 3; k++)
-        tr[k] *= rest[k];
+    if (icg_shadow_follow(in, path, v->light, -1, &r, tr, NULL) != ICG_SHADOW_ARRIVED)
+        tr[0] = tr[1] = tr[2] = 0;
 }
 
 /* Radiance's pretest (vstestvis): from points on v's first mirror, rays

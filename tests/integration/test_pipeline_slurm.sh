@@ -9,24 +9,13 @@
 # every job done and submits nothing.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-: "${ICGRID:?set ICGRID to the icgrid executable}"
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/icgrid-slurm-test.XXXXXX")
-trap 'scripts/grid/slurm-local.sh stop "$tmp/cluster" >/dev/null 2>&1 || true; rm -rf "$tmp"' EXIT
+NAME=slurm-test
+# shellcheck source=tests/integration/slurm_walk.sh
+. tests/integration/slurm_walk.sh
 fail() {
     echo "FAIL: $*" >&2
     exit 1
 }
-
-scripts/grid/slurm-local.sh start "$tmp/cluster" >/dev/null
-# shellcheck source=/dev/null
-. "$tmp/cluster/env"
-
-cat >"$tmp/keys.vf" <<'VF'
--vtv -vp 278 273 -800 -vd 0 0 1 -vu 0 1 0 -vh 39.3 -vv 39.3
--vtv -vp 300 260 -450 -vd -0.05 0 1 -vu 0 1 0 -vh 45 -vv 45
--vtv -vp 330 250 -100 -vd -0.25 -0.05 1 -vu 0 1 0 -vh 55 -vv 55
-VF
-"$ICGRID" path --frames 6 "$tmp/keys.vf" >"$tmp/walk.vf"
 opts=(--keyframes 2 --jobs 2 --threads 1 -x 32 -y 24 -ab 1)
 scene=scenes/cornell/cornell.rad
 

@@ -9,26 +9,16 @@
 # failed, the merge and the finishing job saying why.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-: "${ICGRID:?set ICGRID to the icgrid executable}"
+NAME=slurm-faults
+# shellcheck source=tests/integration/slurm_walk.sh
+. tests/integration/slurm_walk.sh
 real=$(realpath "$ICGRID")
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/icgrid-slurm-faults.XXXXXX")
-trap 'scripts/grid/slurm-local.sh stop "$tmp/cluster" >/dev/null 2>&1 || true; rm -rf "$tmp"' EXIT
 fail() {
     echo "FAIL: $*" >&2
     [[ -d $tmp/run/logs/slurm ]] && tail -n 5 "$tmp"/run/logs/merge.log "$tmp"/run/logs/slurm/finish-*.log >&2
     exit 1
 }
 
-scripts/grid/slurm-local.sh start "$tmp/cluster" >/dev/null
-# shellcheck source=/dev/null
-. "$tmp/cluster/env"
-
-cat >"$tmp/keys.vf" <<'VF'
--vtv -vp 278 273 -800 -vd 0 0 1 -vu 0 1 0 -vh 39.3 -vv 39.3
--vtv -vp 300 260 -450 -vd -0.05 0 1 -vu 0 1 0 -vh 45 -vv 45
--vtv -vp 330 250 -100 -vd -0.25 -0.05 1 -vu 0 1 0 -vh 55 -vv 55
-VF
-"$ICGRID" path --frames 6 "$tmp/keys.vf" >"$tmp/walk.vf"
 mapfile -t keys < <("$ICGRID" keyframes -n 3 "$tmp/walk.vf")
 ((${#keys[@]} == 3)) || fail "expected 3 keyframes, got ${keys[*]}"
 bad=$(printf '%04d' "${keys[0]}") damaged=$(printf '%04d' "${keys[1]}")

@@ -8,12 +8,8 @@
 # Prints the table. GLOSS_SIZE sets the size (both render at 8 x it).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-: "${ICGRID:?set ICGRID to bin/icgrid}" "${TOOLS:?set TOOLS to the folder of bands}"
-# shellcheck source=tests/radiance/env.sh
-. tests/radiance/env.sh
-radiance_env
 # shellcheck source=tests/radiance/spheres.sh
-. tests/radiance/spheres.sh
+. tests/radiance/spheres.sh # checks ICGRID and TOOLS, finds rpict
 for mat in "${materials[@]}"; do
     [[ $mat == *"$only"* ]] || continue
     one_sphere "glow -ab 1" "${environments[0]#*:}" "$mat" "-ab 1 -aa 0 -ad 64 -as 0" "-ab 1 -aa 0" 0.03

@@ -11,12 +11,8 @@
 # materials tried must contain.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-: "${ICGRID:?set ICGRID to bin/icgrid}" "${TOOLS:?set TOOLS to the folder of bands}"
-# shellcheck source=tests/radiance/env.sh
-. tests/radiance/env.sh
-radiance_env
 # shellcheck source=tests/radiance/spheres.sh
-. tests/radiance/spheres.sh
+. tests/radiance/spheres.sh # checks ICGRID and TOOLS, finds rpict
 
 for env in "${environments[@]}"; do
     name=${env%%:*}

@@ -7,6 +7,11 @@
 # GLOSS_SIZE sets the size (both render at 8 x it), GLOSS_ONLY a word the
 # materials tried must contain.
 # shellcheck shell=bash
+: "${ICGRID:?set ICGRID to bin/icgrid}" "${TOOLS:?set TOOLS to the folder of bands}"
+# shellcheck source=tests/radiance/env.sh
+. tests/radiance/env.sh
+radiance_env
+
 size=${GLOSS_SIZE:-32} # make bench: 128 (-ab 1: 96)
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT

@@ -136,18 +136,10 @@ slurm_submit() {
     mkdir -p "$out/slurm" "$out/logs/slurm"
     rm -f "$out/slurm/jobs" "$out/slurm/status"
     date +%s.%N >"$out/slurm/submitted"
-    keyframes=()
-    merged_sum=""
-    if [[ $mode == twopass ]]; then
-        phase_keyframes
-        phase_pass1
-        phase_merge
-    fi
-    phase_pass2
+    render_phases
     declare -p ran skipped >"$out/slurm/counts"
     if ! slurm_submit_finish 0; then # nothing to submit: every job's output is there
-        phase_evaluate
-        phase_report
+        report_phases
         echo "done" >"$out/slurm/status"
         return 0
     fi
@@ -169,11 +161,7 @@ slurm_finish() {
     # shellcheck source=/dev/null
     [[ -s $out/slurm/counts ]] && . "$out/slurm/counts"
     if [[ $mode == twopass ]]; then
-        phase_keyframes
-        shards=()
-        for k in "${keyframes[@]}"; do
-            shards+=("$out/pass1/shard_$(pad "$((10#$k))").icc")
-        done
+        phase_keyframes # the list pass 1 used, for the report
         if ! cache_ok "$out/merged.icc"; then
             echo failed >"$out/slurm/status"
             die "the merge left no valid merged.icc (no pass-1 shard? see logs/slurm/merge-*.log and logs/prepass_*.log)"
@@ -200,8 +188,7 @@ slurm_finish() {
     [[ -s $out/slurm/counts ]] && . "$out/slurm/counts"
     run_t0=$(<"$out/slurm/submitted") # the makespan runs from the submission
     for p in keyframes pass1 merge pass2; do wall[$p]="–"; done
-    phase_evaluate
-    phase_report
+    report_phases
     echo "done" >"$out/slurm/status"
 }
 
