@@ -63,6 +63,7 @@ static const option_info options[] = {
     {"-dr", "--direct-relays", 1, "N", "lights seen in planar mirrors light the scene as virtual sources, through up to N mirrors (Radiance -dr, default 1 as rpict; 0: none)", 0},
     {"-dp", "--direct-pretest", 1, "N", "pretest density: virtual sources that none of about N rays per steradian reaches are dropped (Radiance -dp, default 512; 0: keep every one)", 0},
     {"--coarse-shadows", NULL, 1, "0|1", "1: a light whose first 4 x 4 pieces and corners agree is taken as wholly blocked or visible, so only penumbrae trace every piece; 0: trace every piece (references; default 1)", 0},
+    {"--allow-commands", NULL, 0, "", "run inline commands of the scene that are not built in (icgrid has xform and Radiance's generators) as programs, without a shell; off by default: scene files cannot run programs", 0},
     {"--seed", NULL, 1, "S", "another set of random streams and light positions (default 0)", 0},
     {"-n", "--threads", 1, "N", "threads (default: every core); a brute-force image (-aa 0) does not depend on it, a cached one only with -n 1 (which records are made depends on timing)", 0},
     {"-o", "--output", 1, "FILE", "output frame: .exr OpenEXR (half RGB, --aov layers), .hdr or .pic Radiance picture (RGBE); prepass: the pixels traced, the rest black", 0},
@@ -118,6 +119,7 @@ typedef struct {
     double pixel_aspect;
     const char *output, *png, *stats;
     const char *ambient_file, *cache_in, *cache_out;
+    bool allow_commands;
     icg_ambient_options ambient;
     bool prepass;               /* icgrid prepass */
     double stop_ratio;          /* --stop-ratio */
@@ -277,6 +279,8 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
         return parse_aovs(v, &a->render.aovs, err);
     } else if (!strcmp(n, "-q")) {
         a->render.quiet = true;
+    } else if (!strcmp(n, "--allow-commands")) {
+        a->allow_commands = true;
     } else if (!strcmp(n, "-h")) {
         a->help = true;
     } else if (!strcmp(n, "-vf")) {
@@ -549,7 +553,8 @@ static int run(int argc, char **argv, bool prepass)
         return fail(&a, &err);
     }
     icg_scene *scene = NULL;
-    st = icg_scene_load(&scene, a.scenes, a.scene_count, &err);
+    icg_scene_options scene_options = {.allow_commands = a.allow_commands};
+    st = icg_scene_load_with(&scene, a.scenes, a.scene_count, &scene_options, &err);
     double load_s = icg_now() - t0;
     int w = 0, h = 0;
     icg_image img;

@@ -50,7 +50,7 @@ static icg_status add_mesh(mesh_ctx *c, const struct aiMesh *mesh, const struct 
     /* node transforms may mirror too; the determinant says whether winding flips */
     float det = m->a1 * (m->b2 * m->c3 - m->b3 * m->c2) - m->a2 * (m->b1 * m->c3 - m->b3 * m->c1) +
                 m->a3 * (m->b1 * m->c2 - m->b2 * m->c1);
-    bool flip = (det < 0) != c->xf->mirrored;
+    bool flip = ((det < 0) != c->xf->mirrored) != c->xf->inverted;
     for (unsigned i = 0; i < mesh->mNumVertices; i++) {
         float local[3], world[3], nl[3], nw[3];
         ai_point(m, &mesh->mVertices[i], local, 1.0f);

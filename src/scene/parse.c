@@ -50,7 +50,9 @@ static int skip_space(lexer *lx)
     return 0;
 }
 
-/* Next whitespace-separated word; returns 0 at end of file. */
+/* Next word; returns 0 at end of file. A word is separated by white space,
+ * and quotes (' or ") hold white space within it and are dropped, as in
+ * Radiance's fgetword: `'1 - .35*(1+fnoise3(3*Px,3*Py,3*Pz))'` is one word. */
 static int next_word(lexer *lx, char *word, int *line, icg_error *err, icg_status *st)
 {
     *st = ICG_OK;
@@ -58,13 +60,33 @@ static int next_word(lexer *lx, char *word, int *line, icg_error *err, icg_statu
         return 0;
     *line = lx->line;
     size_t n = 0;
-    while (lx->pos < lx->len && !isspace((unsigned char)lx->text[lx->pos])) {
+    char quote = 0;
+    while (lx->pos < lx->len) {
+        char c = lx->text[lx->pos];
+        if (!quote && isspace((unsigned char)c))
+            break;
+        lx->pos++;
+        if (c == '\n')
+            lx->line++;
+        if (quote && c == quote) {
+            quote = 0;
+            continue;
+        }
+        if (!quote && (c == '"' || c == '\'')) {
+            quote = c;
+            continue;
+        }
         if (n + 1 >= MAX_WORD) {
             *st = icg_error_set(err, ICG_ERR_INPUT, "%s:%d: word longer than %d characters",
                                 lx->path, lx->line, MAX_WORD - 1);
             return 0;
         }
-        word[n++] = lx->text[lx->pos++];
+        word[n++] = c;
+    }
+    if (quote) {
+        *st = icg_error_set(err, ICG_ERR_INPUT, "%s:%d: the quote %c opened here is never closed", lx->path, *line,
+                            quote);
+        return 0;
     }
     word[n] = '\0';
     return 1;
@@ -174,6 +196,19 @@ static icg_status read_arguments(lexer *lx, primitive *p, icg_error *err)
     return ICG_OK;
 }
 
+/* `mod alias name target` has no argument lists: one word names the target. */
+static icg_status read_alias_target(lexer *lx, primitive *p, icg_error *err)
+{
+    char word[MAX_WORD];
+    icg_status st = expect_word(lx, word, "the material an alias stands for", p->line, err);
+    if (st)
+        return st;
+    p->nstr = 1;
+    if (!(p->strs = calloc(2, sizeof *p->strs)) || !(p->strs[0] = strdup(word)))
+        return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
+    return ICG_OK;
+}
+
 static icg_status parse_text(icg_scene *s, lexer *lx, const icg_xform *xf, int depth, icg_error *err)
 {
     int line;
@@ -201,7 +236,9 @@ static icg_status parse_text(icg_scene *s, lexer *lx, const icg_xform *xf, int d
         st = expect_word(lx, p.type, "a type", p.line, err);
         if (!st)
             st = expect_word(lx, p.name, "an identifier", p.line, err);
-        if (!st)
+        if (!st && !strcmp(p.type, "alias"))
+            st = read_alias_target(lx, &p, err);
+        else if (!st)
             st = read_arguments(lx, &p, err);
         if (!st)
             st = icg_primitive_add(s, p.modifier, p.type, p.name, p.nstr, (const char *const *)p.strs,
@@ -259,6 +296,19 @@ icg_status icg_scene_read_file(icg_scene *s, const char *path, char **text, size
     return st;
 }
 
+icg_status icg_parse_buffer(icg_scene *s, const char *text, size_t len, const char *origin, const char *dir,
+                            const icg_xform *xf, int depth, icg_error *err)
+{
+    if (depth > ICG_SCENE_MAX_DEPTH)
+        return icg_error_set(err, ICG_ERR_INPUT, "%s: files included more than %d deep (an include loop?)",
+                             origin, ICG_SCENE_MAX_DEPTH);
+    if (memchr(text, '\0', len))
+        return icg_error_set(err, ICG_ERR_INPUT, "%s: not a text file (it holds NUL bytes)", origin);
+    lexer lx = {.path = origin, .text = text, .len = len, .pos = 0, .line = 1};
+    snprintf(lx.dir, sizeof lx.dir, "%s", dir ? dir : ".");
+    return parse_text(s, &lx, xf, depth, err);
+}
+
 icg_status icg_parse_file(icg_scene *s, const char *path, const icg_xform *xf, int depth,
                           icg_error *err)
 {
@@ -270,12 +320,9 @@ icg_status icg_parse_file(icg_scene *s, const char *path, const icg_xform *xf, i
     icg_status st = icg_scene_read_file(s, path, &text, &len, err);
     if (st)
         return st;
-    lexer lx = {.path = path, .text = text, .len = len, .pos = 0, .line = 1};
-    icg_path_dirname(path, lx.dir, sizeof lx.dir);
-    if (memchr(text, '\0', len))
-        st = icg_error_set(err, ICG_ERR_INPUT, "%s: not a text file (it holds NUL bytes)", path);
-    else
-        st = parse_text(s, &lx, xf, depth, err);
+    char dir[ICG_SCENE_PATH_MAX];
+    icg_path_dirname(path, dir, sizeof dir);
+    st = icg_parse_buffer(s, text, len, path, dir, xf, depth, err);
     free(text);
     return st;
 }

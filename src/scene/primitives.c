@@ -270,7 +270,7 @@ static icg_status add_polygon(icg_scene *s, const where *w, int material, int ns
     for (int i = 0; i < n; i++) {
         /* a mirroring transform reverses the vertex order, as Radiance's xform
          * does, so the normal stays the mirror image of the original one */
-        int src = xf->mirrored ? n - 1 - i : i;
+        int src = xf->mirrored != xf->inverted ? n - 1 - i : i; /* -I turns it over */
         float p[3] = {(float)r[3 * src], (float)r[3 * src + 1], (float)r[3 * src + 2]};
         icg_xform_point(xf, p, pts[i]);
     }
@@ -301,7 +301,7 @@ static icg_status add_quadric(icg_scene *s, const where *w, int material, int ns
         if (r[3] == 0)
             return bad(err, w, "radius must not be zero");
         q.kind = ICG_QUADRIC_SPHERE;
-        q.inward = (r[3] < 0) != (t[0] == 'b');
+        q.inward = ((r[3] < 0) != (t[0] == 'b')) != xf->inverted;
         a[0] = (float)r[0], a[1] = (float)r[1], a[2] = (float)r[2];
         icg_xform_point(xf, a, q.p0);
         q.r0 = q.r1 = (float)fabs(r[3]) * xf->scale;
@@ -323,7 +323,7 @@ static icg_status add_quadric(icg_scene *s, const where *w, int material, int ns
         icg_xform_vector(xf, b, q.axis);
         float l = length3(q.axis);
         for (int i = 0; i < 3; i++)
-            q.axis[i] /= l;
+            q.axis[i] /= xf->inverted ? -l : l;
         q.r0 = (float)r0 * xf->scale;
         q.r1 = (float)r1 * xf->scale;
         if ((st = icg_scene_add_quadric(s, &q, err)))
@@ -344,7 +344,7 @@ static icg_status add_quadric(icg_scene *s, const where *w, int material, int ns
         return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "cone radii must be non-negative and not both zero, got %g %g",
                              WHERE_ARGS(w), r0, r1);
     q.kind = cylinder ? ICG_QUADRIC_CYLINDER : ICG_QUADRIC_CONE;
-    q.inward = !strcmp(t, "tube") || !strcmp(t, "cup");
+    q.inward = (!strcmp(t, "tube") || !strcmp(t, "cup")) != xf->inverted;
     icg_xform_point(xf, a, q.p0);
     icg_xform_point(xf, b, q.p1);
     for (int i = 0; i < 3; i++)
@@ -429,14 +429,46 @@ static const char *const unsupported_types[] = {
     "transfunc", "plasdata", "metdata", "transdata", "BRTDfunc", "BSDF", "aBSDF",
     "prism1", "prism2", "mist", "texfunc", "texdata", "colorfunc", "brightfunc",
     "colordata", "colorpict", "brightdata", "colortext", "brighttext", "mixfunc", "mixdata",
-    "mixpict", "mixtext", "instance", "alias", "ashik2", "WGMDfunc", NULL};
+    "mixpict", "mixtext", "instance", "ashik2", "WGMDfunc", NULL};
+
+/* `mod alias name target`: a second name for a material (Radiance 5+).
+ * Radiance takes the target with its own modifier when `mod` is `inherit`
+ * or that same modifier, else the target's type and arguments under `mod`;
+ * icgrid's materials have no modifier but void yet, so both are a copy. */
+static icg_status add_alias(icg_scene *s, const where *w, const char *modifier, int nstr, const char *const *strs,
+                            int nint, int nreal, icg_error *err)
+{
+    if (nstr != 1 || nint || nreal)
+        return bad(err, w, "alias needs exactly one word after its name: the material it stands for");
+    int target = icg_scene_find_material(s, strs[0]);
+    if (target < 0)
+        return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "alias of '%s', which is not defined before it",
+                             WHERE_ARGS(w), strs[0]);
+    if (strcmp(modifier, "void") && strcmp(modifier, "inherit"))
+        return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "alias under the modifier '%s': patterns and "
+                             "textures are not supported yet", WHERE_ARGS(w), modifier);
+    if (strlen(w->name) >= sizeof s->materials[0].name)
+        return bad(err, w, "material name longer than 63 characters");
+    icg_material m = s->materials[target];
+    snprintf(m.name, sizeof m.name, "%s", w->name);
+    return icg_scene_add_material(s, &m, err);
+}
 
 icg_status icg_primitive_add(icg_scene *s, const char *modifier, const char *type, const char *name,
                              int nstr, const char *const *strs, int nint, int nreal,
                              const double *reals, const char *file, int line, const char *dir,
                              const icg_xform *xf, icg_error *err)
 {
+    char prefixed[2 * ICG_XFORM_NAME_MAX];
+    if (xf->prefix[0] && is_one_of(type, surface_types)) { /* xform -n names surfaces, not modifiers */
+        snprintf(prefixed, sizeof prefixed, "%s.%s", xf->prefix, name);
+        name = prefixed;
+    }
+    if (xf->modifier[0] && is_one_of(type, surface_types)) /* xform -m */
+        modifier = xf->modifier;
     where w = {file, type, name, line};
+    if (!strcmp(type, "alias"))
+        return add_alias(s, &w, modifier, nstr, strs, nint, nreal, err);
     bool is_void = !strcmp(modifier, "void");
     int material = is_void ? -1 : icg_scene_find_material(s, modifier);
     if (is_one_of(type, material_types)) {

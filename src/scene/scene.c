@@ -119,6 +119,13 @@ icg_status icg_scene_add_distant(icg_scene *s, const icg_distant *d, icg_error *
 icg_status icg_scene_load(icg_scene **out, const char *const *files, int file_count,
                           icg_error *err)
 {
+    icg_scene_options defaults = {.allow_commands = false};
+    return icg_scene_load_with(out, files, file_count, &defaults, err);
+}
+
+icg_status icg_scene_load_with(icg_scene **out, const char *const *files, int file_count,
+                               const icg_scene_options *options, icg_error *err)
+{
     *out = NULL;
     if (file_count <= 0)
         return icg_error_set(err, ICG_ERR_INPUT, "no scene files given");
@@ -126,6 +133,7 @@ icg_status icg_scene_load(icg_scene **out, const char *const *files, int file_co
     if (!s)
         return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
     s->hash = ICG_HASH_INIT;
+    s->allow_commands = options->allow_commands;
     s->triangle_geom = s->quadric_geom = RTC_INVALID_GEOMETRY_ID;
     icg_xform identity;
     icg_xform_identity(&identity);

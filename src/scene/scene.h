@@ -136,13 +136,17 @@ typedef struct icg_scene icg_scene;
 
 /* Options of scene loading. */
 typedef struct {
-    const char *default_mesh_material; /* material name for meshes given without one, NULL: grey plastic */
+    bool allow_commands; /* run inline commands that are not built in, as programs without a shell
+                            (--allow-commands); off: they are refused, naming them */
 } icg_scene_options;
 
 /* Reads every file in order (as oconv does: one name space for all files),
- * builds the BVH and the light list. Errors are "file:line: message". */
+ * builds the BVH and the light list. Errors are "file:line: message".
+ * icg_scene_load takes the default options. */
 icg_status icg_scene_load(icg_scene **scene, const char *const *files, int file_count,
                           icg_error *err);
+icg_status icg_scene_load_with(icg_scene **scene, const char *const *files, int file_count,
+                               const icg_scene_options *options, icg_error *err);
 
 void icg_scene_free(icg_scene *scene);
 

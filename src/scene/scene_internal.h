@@ -7,12 +7,20 @@
 
 #include "scene.h"
 
-/* An affine transform: world = m * local, plus what the parser needs to
- * transform radii and orientation. */
+#define ICG_XFORM_NAME_MAX 256
+
+/* What the enclosing !xform commands do to the primitives read under them:
+ * an affine transform (world = m * local) plus what the parser needs to
+ * transform radii and orientation, and xform's renaming options. */
 typedef struct {
     float m[4][4];       /* column-major (cglm mat4): m[col][row] */
-    float scale;         /* uniform scale factor (xform allows only uniform scale) */
+    float scale;         /* uniform scale factor, > 0 (xform allows only uniform scale) */
     bool mirrored;       /* determinant < 0: polygon vertex order is reversed */
+    bool inverted;       /* xform -I: surfaces turned inside out (polygons reversed, spheres
+                            become bubbles, ...) */
+    char modifier[ICG_XFORM_NAME_MAX]; /* xform -m: the modifier of every surface, "" to keep
+                                          theirs (the outermost -m wins) */
+    char prefix[ICG_XFORM_NAME_MAX];   /* xform -n: prefix of surface names ("outer.inner"), or "" */
 } icg_xform;
 
 struct icg_scene {
@@ -46,6 +54,7 @@ struct icg_scene {
 
     float lo[3], hi[3];
     uint64_t hash;
+    bool allow_commands;        /* run inline commands that are not built in (--allow-commands) */
     unsigned triangle_geom, quadric_geom;   /* Embree geometry IDs, RTC_INVALID_GEOMETRY_ID if none */
 };
 
@@ -89,9 +98,39 @@ icg_status icg_primitive_add(icg_scene *s, const char *modifier, const char *typ
                              const double *reals, const char *file, int line, const char *dir,
                              const icg_xform *xf, icg_error *err);
 
-/* Runs an inline command (`!xform ...`, `!genbox ...`; the text after '!'). */
+/* Runs an inline command (`!xform ...`, `!genbox ... | xform ...`; the text
+ * after '!') as a pipeline of built-ins (commands.c), or of programs run
+ * without a shell when the scene allows commands. */
 icg_status icg_command_run(icg_scene *s, const char *cmd, const char *file, int line,
                            const char *dir, const icg_xform *xf, int depth, icg_error *err);
+
+/* An inline command split into the words of each stage of its pipeline
+ * (command_words.c). The words point into the buffer given to
+ * icg_command_split, which they overwrite. */
+#define ICG_COMMAND_MAX_WORDS 256
+#define ICG_COMMAND_MAX_STAGES 16
+typedef struct {
+    char *words[ICG_COMMAND_MAX_WORDS + 1]; /* NULL after the last, for exec */
+    int word_count;
+} icg_command_stage;
+typedef struct {
+    icg_command_stage stages[ICG_COMMAND_MAX_STAGES];
+    int stage_count;
+} icg_command;
+/* `where` ("scene.rad:12") prefixes the messages. */
+icg_status icg_command_split(char *buf, icg_command *cmd, const char *where, icg_error *err);
+
+/* Runs argv[0] (found on PATH) with the words of argv, no shell, in folder
+ * `dir`, and returns what it printed (NUL-terminated, for the caller to
+ * free); fails if it cannot start, exits non-zero or prints more than
+ * max_bytes (command_exec.c). */
+icg_status icg_command_capture(char *const *argv, const char *dir, size_t max_bytes, char **text, size_t *len,
+                               icg_error *err);
+
+/* Parses scene text held in memory (a generator's or a program's output);
+ * `origin` names it in messages and `dir` resolves its relative names. */
+icg_status icg_parse_buffer(icg_scene *s, const char *text, size_t len, const char *origin, const char *dir,
+                            const icg_xform *xf, int depth, icg_error *err);
 
 /* Parses one Radiance file (recursively through !xform) into the scene. */
 icg_status icg_parse_file(icg_scene *s, const char *path, const icg_xform *xf, int depth,
@@ -111,8 +150,9 @@ void icg_quadric_sample(const icg_quadric *q, float u1, float u2, float pos[3], 
 void icg_quadric_normal(const icg_quadric *q, const float pos[3], float normal[3]);
 void icg_quadric_bounds(const icg_quadric *q, float lo[3], float hi[3]);
 
-/* Transforms. icg_xform_parse reads xform options (-t x y z, -s f, -rx/-ry/-rz
- * deg, -mx/-my/-mz) from args, composing them after `parent`. When
+/* Transforms. icg_xform_parse reads xform's transform options (-t x y z,
+ * -s f, -rx/-ry/-rz deg, -mx/-my/-mz, and -i N repeating the options since
+ * the previous -i N times) from args, composing them after `parent`. When
  * first_file is given, parsing stops at the first non-option and stores its
  * index there; otherwise every argument must be an option. */
 icg_status icg_xform_parse(const char *const *args, int n, const icg_xform *parent,

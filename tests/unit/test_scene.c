@@ -293,8 +293,8 @@ static void bad_input_is_reported_with_file_and_line(void **state)
     expect_error("void plastic m 0 0 5 .5 .5 .5 0 0\nm polygon p 0 0 9 0 0 0 1 1 1 2 2 2\n", "degenerate polygon");
     expect_error("void plastic m 0 0 5 .5 .5 .5 0 0\nm polygon p 0 0 12 0 0 0 1 0 0 1 1 0 0 1 1\n",
                  "non-planar polygon");
-    expect_error("!gensky 3 21 12\n", "scene.rad:1: inline command '!gensky' is not supported");
-    expect_error("!xform -t 1 2 3 nowhere.rad\n", "scene.rad:1: !xform: cannot open");
+    expect_error("!obj2rad model.obj\n", "scene.rad:1: inline command '!obj2rad' is not built into icgrid");
+    expect_error("!xform -t 1 2 3 nowhere.rad\n", "scene.rad:1: xform: cannot open");
     expect_error("void plastic m 0 0 5 .5 .5\n", "file ends inside a primitive");
 }
 

@@ -16,7 +16,7 @@ is_count() {
 # the pipeline sets itself for every job.
 opt_arity() {
     case $1 in
-        -vtv | -q | --quiet) echo 0 ;;
+        -vtv | -q | --quiet | --allow-commands) echo 0 ;;
         -vh | --view-horiz | -vv | --view-vert | -vs | --view-shift | -vl | --view-lift | \
             -pa | --pixel-aspect | -ab | --ambient-bounces | -aa | --ambient-accuracy | \
             -ar | --ambient-resolution | -ad | --ambient-divisions | -as | --ambient-supersamples | \
