@@ -61,6 +61,7 @@ static icg_status add_material(icg_scene *s, const where *w, int nstr, const cha
 {
     icg_material m;
     memset(&m, 0, sizeof m);
+    m.pattern = -1;
     snprintf(m.name, sizeof m.name, "%s", w->name);
     const char *t = w->type;
     icg_status st;
@@ -427,14 +428,14 @@ static const char *const surface_types[] = {"polygon", "sphere", "bubble", "ring
 static const char *const unsupported_types[] = {
     "plasfunc", "metfunc",
     "transfunc", "plasdata", "metdata", "transdata", "BRTDfunc", "BSDF", "aBSDF",
-    "prism1", "prism2", "mist", "texfunc", "texdata", "colorfunc", "brightfunc",
-    "colordata", "colorpict", "brightdata", "colortext", "brighttext", "mixfunc", "mixdata",
+    "prism1", "prism2", "mist", "texdata",
+    "colortext", "brighttext", "mixfunc", "mixdata",
     "mixpict", "mixtext", "instance", "ashik2", "WGMDfunc", NULL};
 
-/* `mod alias name target`: a second name for a material (Radiance 5+).
- * Radiance takes the target with its own modifier when `mod` is `inherit`
- * or that same modifier, else the target's type and arguments under `mod`;
- * icgrid's materials have no modifier but void yet, so both are a copy. */
+/* `mod alias name target`: a second name for a material (Radiance 5+):
+ * the target as it is now under its own modifier when `mod` is `inherit`
+ * or that same modifier, else the target's type and arguments under `mod`
+ * (a pattern, or void for none). */
 static icg_status add_alias(icg_scene *s, const where *w, const char *modifier, int nstr, const char *const *strs,
                             int nint, int nreal, icg_error *err)
 {
@@ -442,15 +443,22 @@ static icg_status add_alias(icg_scene *s, const where *w, const char *modifier, 
         return bad(err, w, "alias needs exactly one word after its name: the material it stands for");
     int target = icg_scene_find_material(s, strs[0]);
     if (target < 0)
-        return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "alias of '%s', which is not defined before it",
-                             WHERE_ARGS(w), strs[0]);
-    if (strcmp(modifier, "void") && strcmp(modifier, "inherit"))
-        return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "alias under the modifier '%s': patterns and "
-                             "textures are not supported yet", WHERE_ARGS(w), modifier);
+        return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "alias of '%s', which is not a material defined before it"
+                             " (aliases of patterns are not supported)", WHERE_ARGS(w), strs[0]);
+    int pattern = s->materials[target].pattern;
+    if (!strcmp(modifier, "void")) {
+        pattern = -1;
+    } else if (strcmp(modifier, "inherit")) {
+        pattern = icg_scene_find_pattern(s, modifier);
+        if (pattern < 0)
+            return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "undefined modifier '%s' (an alias's modifier is a "
+                                 "pattern, void or inherit)", WHERE_ARGS(w), modifier);
+    }
     if (strlen(w->name) >= sizeof s->materials[0].name)
         return bad(err, w, "material name longer than 63 characters");
     icg_material m = s->materials[target];
     snprintf(m.name, sizeof m.name, "%s", w->name);
+    m.pattern = pattern;
     return icg_scene_add_material(s, &m, err);
 }
 
@@ -471,14 +479,28 @@ icg_status icg_primitive_add(icg_scene *s, const char *modifier, const char *typ
         return add_alias(s, &w, modifier, nstr, strs, nint, nreal, err);
     bool is_void = !strcmp(modifier, "void");
     int material = is_void ? -1 : icg_scene_find_material(s, modifier);
+    bool modifies = is_one_of(type, material_types) || icg_pattern_type_known(type);
+    int pattern = is_void || !modifies ? -1 : icg_scene_find_pattern(s, modifier);
+    if (modifies && !is_void && pattern < 0)
+        return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "%s '%s'", WHERE_ARGS(&w),
+                             material >= 0 ? "the modifier of a material or pattern must be a pattern or texture, "
+                                             "not the material"
+                                           : "undefined modifier",
+                             modifier);
+    if (icg_pattern_type_known(type)) {
+        if (strlen(name) >= sizeof s->patterns[0].name)
+            return bad(err, &w, "pattern name longer than 63 characters");
+        if (nint)
+            return bad(err, &w, "takes no integer arguments");
+        return icg_pattern_parse(s, type, name, pattern, nstr, strs, nreal, reals, file, line, dir, xf, err);
+    }
     if (is_one_of(type, material_types)) {
-        if (!is_void && material >= 0)
-            return bad(err, &w, "patterns and textures are not supported: a material's modifier must be void");
-        if (!is_void)
-            return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "undefined modifier '%s'", WHERE_ARGS(&w), modifier);
         if (strlen(name) >= sizeof s->materials[0].name)
             return bad(err, &w, "material name longer than 63 characters");
-        return add_material(s, &w, nstr, strs, nint, nreal, reals, xf, err);
+        icg_status st = add_material(s, &w, nstr, strs, nint, nreal, reals, xf, err);
+        if (!st)
+            s->materials[s->material_count - 1].pattern = pattern;
+        return st;
     }
     if (is_one_of(type, surface_types)) {
         if (!is_void && material < 0)

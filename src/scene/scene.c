@@ -1,5 +1,6 @@
 /* scene.c: storage of the scene, its builders, loading and accessors. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -22,25 +23,57 @@ static icg_status grow(void **array, size_t *cap, size_t need, size_t size, icg_
     return ICG_OK;
 }
 
+static icg_status add_name(icg_scene *s, const char *name, bool is_pattern, int index, icg_error *err)
+{
+    size_t cap = (size_t)s->modifier_cap;
+    icg_status st = grow((void **)&s->modifiers, &cap, (size_t)s->modifier_count + 1, sizeof *s->modifiers, err);
+    s->modifier_cap = (int)cap;
+    if (st)
+        return st;
+    icg_modifier_name *n = &s->modifiers[s->modifier_count++];
+    snprintf(n->name, sizeof n->name, "%s", name);
+    n->is_pattern = is_pattern;
+    n->index = index;
+    return ICG_OK;
+}
+
 icg_status icg_scene_add_material(icg_scene *s, const icg_material *m, icg_error *err)
 {
     size_t cap = (size_t)s->material_cap;
     icg_status st = grow((void **)&s->materials, &cap, (size_t)s->material_count + 1,
                          sizeof *s->materials, err);
     s->material_cap = (int)cap;
+    if (!st)
+        st = add_name(s, m->name, false, s->material_count, err);
     if (st)
         return st;
     s->materials[s->material_count++] = *m;
     return ICG_OK;
 }
 
-int icg_scene_find_material(const icg_scene *s, const char *name)
+icg_status icg_scene_add_pattern(icg_scene *s, const icg_pattern *p, icg_error *err)
 {
-    for (int i = s->material_count - 1; i >= 0; i--)
-        if (strcmp(s->materials[i].name, name) == 0)
-            return i;
+    size_t cap = (size_t)s->pattern_cap;
+    icg_status st = grow((void **)&s->patterns, &cap, (size_t)s->pattern_count + 1, sizeof *s->patterns, err);
+    s->pattern_cap = (int)cap;
+    if (!st)
+        st = add_name(s, p->name, true, s->pattern_count, err);
+    if (st)
+        return st;
+    s->patterns[s->pattern_count++] = *p;
+    return ICG_OK;
+}
+
+static int find_modifier(const icg_scene *s, const char *name, bool pattern)
+{
+    for (int i = s->modifier_count - 1; i >= 0; i--)
+        if (strcmp(s->modifiers[i].name, name) == 0)
+            return s->modifiers[i].is_pattern == pattern ? s->modifiers[i].index : -1;
     return -1;
 }
+
+int icg_scene_find_material(const icg_scene *s, const char *name) { return find_modifier(s, name, false); }
+int icg_scene_find_pattern(const icg_scene *s, const char *name) { return find_modifier(s, name, true); }
 
 icg_status icg_scene_add_vertex(icg_scene *s, const float p[3], const float *normal,
                                 uint32_t *index, icg_error *err)
@@ -170,6 +203,13 @@ void icg_scene_free(icg_scene *s)
     if (s->device)
         rtcReleaseDevice(s->device);
     free(s->materials);
+    for (int i = 0; i < s->pattern_count; i++) {
+        for (int k = 0; k < s->patterns[i].expr_count; k++)
+            free(s->patterns[i].expr[k]);
+        free(s->patterns[i].args);
+    }
+    free(s->patterns);
+    free(s->modifiers);
     free(s->vertices);
     free(s->vertex_normals);
     free(s->triangles);

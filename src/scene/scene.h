@@ -46,6 +46,8 @@ typedef struct {
                             and seen beyond it, 0 never a source and seen by every ray (skies), < 0
                             never lights anything: seen only from the camera and through pure
                             specular chains from it */
+    int pattern;         /* the pattern or texture that modifies it (its modifier), the head of a
+                            chain through icg_pattern.modifier, or -1 (void) */
     int alternate;       /* illum: the material it is for every ray but the direct calculation's, or -1
                             (void: transparent); antimatter: the material that shades the wall of
                             its hole, or -1 (void: none) */
@@ -59,6 +61,39 @@ typedef struct {
     float emission[3];   /* emitted radiance on the front side: `color` for light and glow, else 0
                             (tests set it on reflecting materials to build furnaces) */
 } icg_material;
+
+/* Radiance's patterns and textures: modifiers that scale a material's
+ * colour (patterns) or tilt its normal (textures) by a function of the
+ * hit, written in the function language (src/cal/) or read from data files
+ * and pictures. Kept as written until the scene is built, then compiled
+ * (patterns.c); evaluated per hit with icg_scene_pattern_apply. */
+typedef enum {
+    ICG_PATTERN_BRIGHTFUNC, /* a brightness: one expression */
+    ICG_PATTERN_COLORFUNC,  /* a colour: three expressions */
+    ICG_PATTERN_BRIGHTDATA, /* a brightness from a data file at coordinates given by expressions */
+    ICG_PATTERN_COLORDATA,  /* a colour from three data files */
+    ICG_PATTERN_COLORPICT,  /* a colour from a picture (Radiance RGBE) at (u, v) given by expressions */
+    ICG_PATTERN_TEXFUNC     /* a normal perturbation: three expressions */
+} icg_pattern_type;
+
+#define ICG_PATTERN_MAX_EXPR 8 /* expressions of one pattern (data coordinates up to 6, colours 3) */
+
+typedef struct {
+    icg_pattern_type type;
+    char name[64];
+    int modifier;        /* the pattern that modifies this one, or -1 */
+    char func[256];      /* brightdata, colordata, colorpict: the function of the interpolated values */
+    char files[3][4096]; /* data files (colordata: r g b) or the picture, resolved; unused: "" */
+    char calfile[4096];  /* the .cal file ("" for "."), found on RAYPATH when compiled */
+    char *expr[ICG_PATTERN_MAX_EXPR]; /* the expressions, as written */
+    int expr_count;
+    double *args;        /* the real arguments: arg(1) ... */
+    int arg_count;
+    double to_pattern[4][4]; /* world -> pattern coordinates, row-vector form (p' = [p 1] M), the inverse of
+                                the enclosing xforms and the pattern's own transform */
+    double scale;        /* pattern units per world unit (Radiance's S) */
+    char origin[4160];   /* "file:line" where it was defined, for messages */
+} icg_pattern;
 
 typedef enum {
     ICG_QUADRIC_SPHERE,   /* p0 centre, r0 radius */

@@ -23,12 +23,24 @@ typedef struct {
     char prefix[ICG_XFORM_NAME_MAX];   /* xform -n: prefix of surface names ("outer.inner"), or "" */
 } icg_xform;
 
+/* One entry of the modifiers' name space: materials and patterns share it,
+ * and the latest definition of a name is the one a later primitive names. */
+typedef struct {
+    char name[64];
+    bool is_pattern;
+    int index;               /* into materials or patterns */
+} icg_modifier_name;
+
 struct icg_scene {
     RTCDevice device;
     RTCScene rtc;
 
     icg_material *materials;
     int material_count, material_cap;
+    icg_pattern *patterns;
+    int pattern_count, pattern_cap;
+    icg_modifier_name *modifiers;
+    int modifier_count, modifier_cap;
 
     float *vertices;            /* xyz per vertex, world space */
     float *vertex_normals;      /* xyz per vertex, zero where the input gave none */
@@ -60,8 +72,18 @@ struct icg_scene {
 
 /* Builders; each returns ICG_ERR_NOMEM on allocation failure. */
 icg_status icg_scene_add_material(icg_scene *s, const icg_material *m, icg_error *err);
-/* Index of the most recent material of that name, or -1. */
+/* Index of the material of that name, or -1 when there is none or the
+ * latest modifier of that name is a pattern. */
 int icg_scene_find_material(const icg_scene *s, const char *name);
+/* The same for patterns. */
+int icg_scene_find_pattern(const icg_scene *s, const char *name);
+icg_status icg_scene_add_pattern(icg_scene *s, const icg_pattern *p, icg_error *err);
+/* Reads a pattern primitive (pattern_parse.c); `modifier` is the pattern
+ * modifying it or -1. */
+icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, int modifier, int nstr,
+                             const char *const *strs, int nreal, const double *reals, const char *file, int line,
+                             const char *dir, const icg_xform *xf, icg_error *err);
+bool icg_pattern_type_known(const char *type);
 icg_status icg_scene_add_vertex(icg_scene *s, const float p[3], const float *normal,
                                 uint32_t *index, icg_error *err);
 icg_status icg_scene_add_triangle(icg_scene *s, uint32_t a, uint32_t b, uint32_t c,

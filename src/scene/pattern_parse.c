@@ -1,0 +1,184 @@
+/* pattern_parse.c: reads Radiance's pattern and texture primitives
+ * (brightfunc, colorfunc, brightdata, colordata, colorpict, texfunc) into
+ * icg_pattern: which string arguments are expressions, which name files,
+ * where the transform starts, and the world-to-pattern transform (the
+ * inverse of the enclosing xforms after the pattern's own transform, which
+ * is what Radiance's xform writes into the arguments). Compiling the
+ * expressions waits until the whole scene is read (patterns.c), since a
+ * definition may come later. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cglm/cglm.h>
+
+#include "base/path.h"
+#include "scene_internal.h"
+
+typedef struct {
+    const char *type;
+    icg_pattern_type kind;
+    int leading_exprs;  /* expressions before the files (or the function, for *data and colorpict) */
+    int data_files;     /* data or picture files after them */
+    bool function;      /* a function of the interpolated values comes first */
+    bool coordinates;   /* expressions after the .cal file: coordinates into the data */
+} pattern_syntax;
+
+static const pattern_syntax syntaxes[] = {
+    {"brightfunc", ICG_PATTERN_BRIGHTFUNC, 1, 0, false, false},
+    {"colorfunc", ICG_PATTERN_COLORFUNC, 3, 0, false, false},
+    {"texfunc", ICG_PATTERN_TEXFUNC, 3, 0, false, false},
+    {"brightdata", ICG_PATTERN_BRIGHTDATA, 0, 1, true, true},
+    {"colordata", ICG_PATTERN_COLORDATA, 0, 3, true, true},
+    {"colorpict", ICG_PATTERN_COLORPICT, 0, 1, true, true},
+};
+#define SYNTAX_COUNT ((int)(sizeof syntaxes / sizeof syntaxes[0]))
+
+bool icg_pattern_type_known(const char *type)
+{
+    for (int i = 0; i < SYNTAX_COUNT; i++)
+        if (!strcmp(type, syntaxes[i].type))
+            return true;
+    return false;
+}
+
+/* Radiance's test for the word that starts a transform (xf.c isxfopt). */
+static bool starts_transform(const char *w)
+{
+    if (w[0] != '-')
+        return false;
+    if (strchr("tsi", w[1]) && w[1] && !w[2])
+        return true;
+    return (w[1] == 'r' || w[1] == 'm') && w[2] >= 'x' && w[2] <= 'z' && !w[3];
+}
+
+/* A data file or picture: next to the scene file, else on RAYPATH. */
+static icg_status find_file(const char *dir, const char *name, char *out, size_t size, icg_error *err)
+{
+    icg_status st = icg_path_join(dir, name, out, size, err);
+    if (st || access(out, R_OK) == 0)
+        return st;
+    const char *raypath = getenv("RAYPATH");
+    if (raypath && name[0] != '/') {
+        const char *p = raypath;
+        while (*p) {
+            size_t n = strcspn(p, ":");
+            if (n > 0 && n + strlen(name) + 2 < size) {
+                snprintf(out, size, "%.*s/%s", (int)n, p, name);
+                if (access(out, R_OK) == 0)
+                    return ICG_OK;
+            }
+            p += n + (p[n] == ':');
+        }
+    }
+    return icg_error_set(err, ICG_ERR_INPUT, "cannot find '%s' next to the scene file or on RAYPATH", name);
+}
+
+static icg_status copy_word(char *dst, size_t size, const char *src, const char *what, icg_error *err)
+{
+    if (strlen(src) >= size)
+        return icg_error_set(err, ICG_ERR_INPUT, "%s longer than %zu characters", what, size - 1);
+    memcpy(dst, src, strlen(src) + 1);
+    return ICG_OK;
+}
+
+/* world -> pattern: the inverse of xf after the pattern's own transform. */
+static icg_status pattern_transform(icg_pattern *p, const char *const *words, int n, const icg_xform *xf,
+                                    icg_error *err)
+{
+    icg_xform total;
+    icg_status st = icg_xform_parse(words, n, xf, &total, NULL, err);
+    if (st)
+        return st;
+    mat4 inv;
+    glm_mat4_inv(total.m, inv);
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            p->to_pattern[i][j] = inv[i][j]; /* cglm's m[col][row] is the row-vector form's M[i][j] */
+    p->scale = 1.0 / total.scale;
+    return ICG_OK;
+}
+
+icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, int modifier, int nstr,
+                             const char *const *strs, int nreal, const double *reals, const char *file, int line,
+                             const char *dir, const icg_xform *xf, icg_error *err)
+{
+    const pattern_syntax *syn = NULL;
+    for (int i = 0; i < SYNTAX_COUNT; i++)
+        if (!strcmp(type, syntaxes[i].type))
+            syn = &syntaxes[i];
+    icg_pattern *p = calloc(1, sizeof *p);
+    if (!p)
+        return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
+    p->type = syn->kind;
+    p->modifier = modifier;
+    snprintf(p->origin, sizeof p->origin, "%s:%d", file, line);
+    icg_status st = copy_word(p->name, sizeof p->name, name, "a pattern's name", err);
+    int at = 0;
+    if (!st && syn->function)
+        st = at < nstr ? copy_word(p->func, sizeof p->func, strs[at++], "a function name", err)
+                       : icg_error_set(err, ICG_ERR_INPUT, "needs a function name as its first string argument");
+    if (syn->function && syn->data_files == 3 && !st) { /* colordata: one function for each of r, g, b */
+        for (int k = 0; k < 2 && !st; k++)
+            if (at >= nstr || strcmp(strs[at], strs[0]))
+                st = icg_error_set(err, ICG_ERR_INPUT, "colordata with different functions for red, green and "
+                                   "blue is not supported");
+            else
+                at++;
+    }
+    if (syn->kind == ICG_PATTERN_COLORPICT && !st) { /* colorpict: rfunc gfunc bfunc */
+        if (nstr < 3 || strcmp(strs[0], "red") || strcmp(strs[1], "green") || strcmp(strs[2], "blue"))
+            st = icg_error_set(err, ICG_ERR_INPUT, "colorpict's functions must be 'red green blue' (others are "
+                               "not supported)");
+        at = 3;
+        p->func[0] = '\0';
+    }
+    for (int k = 0; !st && k < syn->leading_exprs; k++) {
+        if (at >= nstr)
+            st = icg_error_set(err, ICG_ERR_INPUT, "needs %d expressions before the .cal file", syn->leading_exprs);
+        else if (!(p->expr[p->expr_count++] = strdup(strs[at++])))
+            st = icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
+    }
+    for (int k = 0; !st && k < syn->data_files; k++)
+        st = at < nstr ? find_file(dir, strs[at++], p->files[k], sizeof p->files[k], err)
+                       : icg_error_set(err, ICG_ERR_INPUT, "needs %d file name%s", syn->data_files,
+                                       syn->data_files > 1 ? "s" : "");
+    if (!st && at >= nstr)
+        st = icg_error_set(err, ICG_ERR_INPUT, "needs the .cal file (or '.') after %s",
+                           syn->leading_exprs ? "its expressions" : "its files");
+    if (!st && strcmp(strs[at], ".") != 0)
+        st = copy_word(p->calfile, sizeof p->calfile, strs[at], "a .cal file name", err);
+    at++;
+    while (!st && syn->coordinates && at < nstr && !starts_transform(strs[at])) {
+        if (p->expr_count == ICG_PATTERN_MAX_EXPR)
+            st = icg_error_set(err, ICG_ERR_INPUT, "more than %d coordinate expressions", ICG_PATTERN_MAX_EXPR);
+        else if (!(p->expr[p->expr_count++] = strdup(strs[at++])))
+            st = icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
+    }
+    if (!st && syn->kind == ICG_PATTERN_COLORPICT && p->expr_count != 2)
+        st = icg_error_set(err, ICG_ERR_INPUT, "colorpict needs two coordinate expressions (u and v), got %d",
+                           p->expr_count);
+    if (!st && at < nstr && !starts_transform(strs[at]))
+        st = icg_error_set(err, ICG_ERR_INPUT, "unexpected argument '%s' where a transform may start", strs[at]);
+    if (!st)
+        st = pattern_transform(p, strs + at, nstr - at, xf, err);
+    if (!st && nreal > 0) {
+        if (!(p->args = malloc((size_t)nreal * sizeof *p->args)))
+            st = icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
+        else
+            memcpy(p->args, reals, (size_t)nreal * sizeof *p->args);
+        p->arg_count = nreal;
+    }
+    if (!st)
+        st = icg_scene_add_pattern(s, p, err);
+    if (st) {
+        for (int k = 0; k < p->expr_count; k++)
+            free(p->expr[k]);
+        free(p->args);
+        free(p);
+        return icg_error_prefix(err, "%s:%d: %s %s: ", file, line, type, name);
+    }
+    free(p); /* the scene holds its copy, and now owns expr and args */
+    return ICG_OK;
+}
