@@ -159,7 +159,7 @@ static void alias_names_a_copy_of_a_material(void **state)
     /* the alias stands for m as it was when the alias was read */
     assert_float_equal(s->materials[s->quadrics[0].material].color[0], 0.5, 1e-6);
     icg_scene_free(s);
-    expect_error("void alias a nosuch\n", false, "alias of 'nosuch', which is not defined before it");
+    expect_error("void alias a nosuch\n", false, "alias of 'nosuch', which is not a material defined before it");
 }
 
 static void shell_syntax_is_refused_and_no_program_runs_unless_allowed(void **state)
