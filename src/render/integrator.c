@@ -484,7 +484,7 @@ static void absorb(const icg_integrator *in, const icg_hit *hit, const ray_state
  * itself shaded as the hole's wall, which is its first material. False
  * when the ray leaves the scene. */
 #define MAX_PASSES 64
-static bool settle(const icg_integrator *in, const float dir[3], icg_hit *hit, ray_state *st)
+static bool settle(const icg_integrator *in, const float dir[3], float tmax, icg_hit *hit, ray_state *st)
 {
     for (int pass = 0; pass < MAX_PASSES; pass++) {
         const icg_material *m = &in->materials[hit->material];
@@ -507,7 +507,7 @@ static bool settle(const icg_integrator *in, const float dir[3], icg_hit *hit, r
         float p[3], t0 = hit->t + in->offset;
         for (int k = 0; k < 3; k++)
             p[k] = hit->pos[k] + in->offset * dir[k];
-        if (!icg_scene_intersect(in->scene, p, dir, 0, INFINITY, hit))
+        if (!icg_scene_intersect(in->scene, p, dir, 0, fmaxf(tmax - t0, 0), hit))
             return false;
         hit->t += t0;
     }
@@ -524,7 +524,7 @@ static void trace(const icg_integrator *in, icg_path *path, const float org[3], 
     if (found && in->has_antimatter) {
         local = *st_in;
         st = &local;
-        found = settle(in, dir, &hit, &local);
+        found = settle(in, dir, INFINITY, &hit, &local);
     }
     if (!found) {
         icg_scene_background(in->scene, dir, st->count_emitters, out);
@@ -539,25 +539,34 @@ static void trace(const icg_integrator *in, icg_path *path, const float org[3], 
     absorb(in, &hit, st, out);
 }
 
+/* What a camera ray that meets nothing before tmax sees: the background,
+ * or black beyond an aft clipping plane. */
+static void camera_miss(const icg_integrator *in, const float dir[3], float tmax, float radiance[3],
+                        icg_first_hit *first)
+{
+    if (isinf(tmax))
+        icg_scene_background(in->scene, dir, true, radiance);
+    else
+        radiance[0] = radiance[1] = radiance[2] = 0;
+    if (first)
+        memset(first, 0, sizeof *first);
+}
+
 void icg_integrator_camera(const icg_integrator *in, icg_path *path, const float org[3], const float dir[3],
-                           const icg_hit *hit, float radiance[3], icg_first_hit *first)
+                           const icg_hit *hit, float tmax, float radiance[3], icg_first_hit *first)
 {
     (void)org;
     path->counts->camera++;
-    if (!hit) {
-        icg_scene_background(in->scene, dir, true, radiance);
-        if (first)
-            memset(first, 0, sizeof *first);
+    if (!hit || !(hit->t < tmax)) {
+        camera_miss(in, dir, tmax, radiance, first);
         return;
     }
     /* what is random below the camera hit follows from the point it hit */
     icg_rng_seed_point(&path->rng, hit->pos, ((uint64_t)path->pattern << 8) ^ SALT_CAMERA);
     ray_state st = {.bounces = in->opt->ambient_bounces, .count_emitters = true, .fine = true, .weight = 1.0f};
     icg_hit seen = *hit;
-    if (in->has_antimatter && !settle(in, dir, &seen, &st)) {
-        icg_scene_background(in->scene, dir, true, radiance);
-        if (first)
-            memset(first, 0, sizeof *first);
+    if (in->has_antimatter && !settle(in, dir, tmax, &seen, &st)) {
+        camera_miss(in, dir, tmax, radiance, first);
         return;
     }
     hit = &seen;

@@ -91,8 +91,11 @@ typedef struct {
 void icg_integrator_init(icg_integrator *in, const icg_scene *scene, const icg_render_options *opt);
 
 /* Radiance arriving at the camera along a camera ray that found `hit` (or
- * nothing when hit is NULL). Fills first when non-NULL. */
+ * nothing when hit is NULL) before tmax, the view's aft clipping distance
+ * (-va; INFINITY: none): with nothing before it the ray is black, as in
+ * rpict, where without -va it sees the background. Fills first when
+ * non-NULL. */
 void icg_integrator_camera(const icg_integrator *in, icg_path *path, const float org[3], const float dir[3],
-                           const icg_hit *hit, float radiance[3], icg_first_hit *first);
+                           const icg_hit *hit, float tmax, float radiance[3], icg_first_hit *first);
 
 #endif

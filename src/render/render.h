@@ -13,44 +13,72 @@
 #include "scene/scene.h"
 
 
+/* Radiance's view types (-vt letter), src/common/view.h. */
+typedef enum {
+    ICG_VIEW_PERSPECTIVE = 'v',  /* -vtv */
+    ICG_VIEW_PARALLEL = 'l',     /* -vtl: -vh, -vv are sizes in world units */
+    ICG_VIEW_CYLINDRICAL = 'c',  /* -vtc: panorama, -vh up to 360 degrees */
+    ICG_VIEW_HEMISPHERICAL = 'h',/* -vth: fisheye, image radius = sin(angle) */
+    ICG_VIEW_ANGULAR = 'a',      /* -vta: fisheye, image radius = angle */
+    ICG_VIEW_PLANISPHERIC = 's'  /* -vts: stereographic fisheye */
+} icg_view_type;
+
 typedef struct {
+    icg_view_type type;    /* -vt */
     double vp[3];          /* view point, world */
     double vd[3];          /* view direction (not necessarily unit) */
     double vu[3];          /* view up */
-    double vh, vv;         /* horizontal and vertical field of view, degrees */
+    double vh, vv;         /* horizontal and vertical size: degrees (world units for -vtl) */
     double vs, vl;         /* view shift and lift, in image widths/heights */
-    /* derived by icg_view_setup */
+    double vo, va;         /* fore and aft clipping distances (0: none) */
+    /* derived by icg_view_setup, as Radiance's setview() */
     double dir[3];         /* unit view direction */
-    double hvec[3], vvec[3]; /* image-plane vectors, scaled by 2 tan(fov/2) */
+    double hvec[3], vvec[3]; /* image-plane vectors (scaled as Radiance scales them for the type) */
+    double hn2, vn2;       /* squared horizontal and vertical image sizes; aspect = sqrt(vn2 / hn2) */
 } icg_view;
 
-/* Radiance's defaults: -vp 0 0 0 -vd 0 1 0 -vu 0 0 1 -vh 45 -vv 45. */
+/* Radiance's defaults: -vtv -vp 0 0 0 -vd 0 1 0 -vu 0 0 1 -vh 45 -vv 45. */
 void icg_view_default(icg_view *v);
 
 /* Applies the view option at argv[*i] (advancing *i past its values) and
- * returns 1, or returns 0 if argv[*i] is not a view option. */
+ * returns 1, or returns 0 if argv[*i] is not a view option (-vf is not:
+ * the caller reads view files). A bad view option returns 1 with *st set. */
 int icg_view_option(icg_view *v, int argc, char **argv, int *i, icg_error *err, icg_status *st);
 
-/* Reads line `frame` (0 = first view line) of a view file and applies its
- * options. Lines may start with a program name ("rpict", "rvu", "VIEW=").
- * `frame_count` receives the number of views in the file when non-NULL. */
+/* icg_view_file's frame for rpict's meaning: every view line, in order. */
+#define ICG_VIEW_ALL_LINES (-1)
+
+/* Applies a view file's options onto *v. frame >= 0 takes view line `frame`
+ * alone (0 = first: a camera path's frame); ICG_VIEW_ALL_LINES applies every
+ * view line in order, later options overriding earlier ones, as rpict -vf.
+ * View lines start with -v options or a program name ("rpict", "rvu",
+ * "rview", "VIEW=", ...; other options on such a line are skipped); other
+ * lines are ignored. A file that starts with "#?" (a Radiance picture or
+ * header) ends at its first empty line. `frame_count` receives the number
+ * of view lines when non-NULL. */
 icg_status icg_view_file(icg_view *v, const char *path, int frame, int *frame_count, icg_error *err);
 
 /* Every view of a view file (each from the defaults), set up, in one pass;
  * *views is for the caller to free. */
 icg_status icg_view_file_all(const char *path, icg_view **views, int *count, icg_error *err);
 
-/* Checks the view and computes the derived vectors. */
+/* Checks the view (Radiance's limits for its type) and computes the derived
+ * vectors. */
 icg_status icg_view_setup(icg_view *v, icg_error *err);
 
-/* rpict's sizing: -x and -y are maxima; with pixel_aspect > 0 one of them
- * shrinks so pixels have that aspect; with 0 both are kept. */
+/* rpict's sizing (normaspect): -x and -y are maxima; with pixel_aspect > 0
+ * one of them shrinks so pixels have that aspect; with 0 both are kept. */
 void icg_view_image_size(const icg_view *v, int xmax, int ymax, double pixel_aspect, int *width, int *height);
 
-/* Unit ray direction through image position (x, y) in [0,1]^2, y up (0 = bottom). */
-void icg_view_ray(const icg_view *v, double x, double y, float org[3], float dir[3]);
+/* The ray through image position (x, y) in [0,1]^2, y up (0 = bottom), as
+ * Radiance's viewray(): origin (moved forward by -vo), unit direction and
+ * *tmax, the distance to the aft clipping plane (-va) or INFINITY. Returns
+ * false, with a zero direction, where the view has no ray (outside a
+ * fisheye's circle): such pixels are black. */
+bool icg_view_ray(const icg_view *v, double x, double y, double org[3], double dir[3], double *tmax);
 
-/* Writes the view as one line of options, e.g. for headers. */
+/* Writes the view as one line of options, e.g. for headers and view files
+ * (-vo and -va only when set). */
 void icg_view_format(const icg_view *v, char *buf, int size);
 
 
@@ -95,10 +123,10 @@ typedef struct {
 void icg_render_options_default(icg_render_options *opt);
 
 typedef struct {
-    uint64_t camera_rays, shadow_rays, diffuse_rays, specular_rays;
+    uint64_t camera_rays, shadow_rays, diffuse_rays, specular_rays; /* camera: samples with a view ray */
     double seconds;             /* wall clock of the render itself */
     int threads;
-    uint64_t pixels;            /* pixels rendered */
+    uint64_t pixels;            /* pixels rendered (a schedule's: those with a view ray) */
     bool stopped;               /* a schedule's stop rule ended the render early */
 } icg_render_stats;
 
@@ -111,7 +139,8 @@ icg_status icg_render_frame(const icg_scene *scene, const icg_view *view, int wi
 
 /* Pass 1: pixels in a given order, handed to threads `chunk` at a time;
  * after each chunk, stop(user, pixels done) may end the render (the pixels
- * under way finish). Pixels not rendered stay black; `traced` (width*height
+ * under way finish); pixels done counts those with a view ray (not a
+ * fisheye's corners, which are black and cost nothing). Pixels not rendered stay black; `traced` (width*height
  * bytes, or NULL) gets a 1 for each pixel rendered. */
 typedef struct {
     const uint32_t *order;       /* pixel indices y*width+x */

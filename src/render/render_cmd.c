@@ -27,16 +27,18 @@ typedef struct {
 enum { ONLY_RENDER = 1, ONLY_PREPASS = 2 };
 
 static const option_info options[] = {
-    {"-vf", "--view-file", 1, "FILE", "view file, one view a line (Radiance -vf); with --frame, a camera path", 0},
-    {"--frame", NULL, 1, "K", "take view line K (0 = first) of the -vf file", 0},
-    {"-vtv", NULL, 0, "", "perspective view (the only view type supported)", 0},
+    {"-vf", "--view-file", 1, "FILE", "view file (or picture): every view line applied in order, later options overriding earlier ones, as rpict -vf; with --frame K only line K (a camera path's frame)", 0},
+    {"--frame", NULL, 1, "K", "take view line K (0 = first) of the -vf file alone", 0},
+    {"-vt{v|l|c|h|a|s}", NULL, 0, "", "view type (Radiance -vt): v perspective (default), l parallel (-vh/-vv in world units), c cylindrical panorama, h hemispherical, a angular and s planispheric fisheye", 0},
     {"-vp", "--view-point", 3, "X Y Z", "view point (Radiance -vp)", 0},
     {"-vd", "--view-dir", 3, "X Y Z", "view direction (Radiance -vd)", 0},
     {"-vu", "--view-up", 3, "X Y Z", "view up vector (Radiance -vu)", 0},
-    {"-vh", "--view-horiz", 1, "DEG", "horizontal field of view in degrees (Radiance -vh)", 0},
-    {"-vv", "--view-vert", 1, "DEG", "vertical field of view in degrees (Radiance -vv)", 0},
+    {"-vh", "--view-horiz", 1, "SIZE", "horizontal view size: degrees, world units for -vtl (Radiance -vh, default 45)", 0},
+    {"-vv", "--view-vert", 1, "SIZE", "vertical view size: degrees, world units for -vtl (Radiance -vv, default 45)", 0},
     {"-vs", "--view-shift", 1, "F", "view shift, in image widths (Radiance -vs)", 0},
     {"-vl", "--view-lift", 1, "F", "view lift, in image heights (Radiance -vl)", 0},
+    {"-vo", "--view-fore", 1, "D", "fore clipping distance: rays start D along the view direction (Radiance -vo, default 0)", 0},
+    {"-va", "--view-aft", 1, "D", "aft clipping distance: nothing is seen beyond D, which is black (Radiance -va, default 0: none)", 0},
     {"-x", "--width", 1, "W", "maximum image width in pixels (rpict -x)", 0},
     {"-y", "--height", 1, "H", "maximum image height in pixels (rpict -y)", 0},
     {"-pa", "--pixel-aspect", 1, "A", "pixel aspect; 0 keeps -x and -y exactly (rpict -pa, default 1)", 0},
@@ -124,7 +126,10 @@ typedef struct {
     long base_rays;             /* --base-rays */
     const char *preview;        /* --preview */
     double exposure;
-    int frame;
+    int frame;                  /* --frame K, else 0 */
+    bool frame_given;
+    const char *view_file;      /* the last -vf without --frame, and its view lines */
+    int view_file_lines;
     const char **scenes;
     int scene_count;
     bool help;
@@ -280,7 +285,10 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
     } else if (!strcmp(n, "-h")) {
         a->help = true;
     } else if (!strcmp(n, "-vf")) {
-        return icg_view_file(&a->view, v, a->frame, NULL, err);
+        if (a->frame_given)
+            return icg_view_file(&a->view, v, a->frame, NULL, err);
+        a->view_file = v;
+        return icg_view_file(&a->view, v, ICG_VIEW_ALL_LINES, &a->view_file_lines, err);
     }
     return ICG_OK; /* --frame was read before; -v options are applied by the caller */
 }
@@ -306,6 +314,7 @@ static icg_status parse_args(render_args *a, int argc, char **argv, bool prepass
             if (!icg_parse_long(argv[i + 1], 0, 100000000, &iv))
                 return bad_value(err, "--frame", argv[i + 1], "a frame index >= 0");
             a->frame = (int)iv;
+            a->frame_given = true;
         }
     for (int i = 1; i < argc; i++) {
         const char *arg = argv[i];
@@ -516,6 +525,11 @@ static int run(int argc, char **argv, bool prepass)
         free(a.scenes);
         return 0;
     }
+    if (!st && a.view_file && a.view_file_lines > 1 && !a.render.quiet)
+        fprintf(stderr,
+                "icgrid %s: %s has %d view lines: all applied in order, as rpict -vf does, so later lines override "
+                "earlier ones; --frame K takes line K alone\n",
+                prepass ? "prepass" : "render", a.view_file, a.view_file_lines);
     if (!st && !a.output && !prepass)
         st = icg_error_set(&err, ICG_ERR_INPUT, "no output file: give -o FRAME.exr");
     if (!st && prepass && !a.cache_out)

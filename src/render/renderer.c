@@ -78,46 +78,60 @@ static void sample_position(int px, int py, int s, int spp, int strata, float pj
     *y = 1.0 - (py + jy) / h;
 }
 
-/* All samples of pixel (px, py); false when the integrator failed. */
-static bool render_pixel(frame_job *job, int px, int py, int thread)
+/* All samples of pixel (px, py): how many of them had a camera ray (a
+ * fisheye has none outside its circle: those samples are black, trace
+ * nothing and count no ray), or -1 when the integrator failed. */
+static int render_pixel(frame_job *job, int px, int py, int thread)
 {
     icg_ray_counts *counts = &job->counts[thread];
     const icg_render_options *opt = job->in->opt;
-    int spp = opt->samples_per_pixel, strata = (int)lround(sqrt((double)spp));
+    int spp = opt->samples_per_pixel, strata = (int)lround(sqrt((double)spp)), rays = 0;
     uint64_t pixel = (uint64_t)py * (uint64_t)job->width + (uint64_t)px;
     double sum[3] = {0, 0, 0}, depth = 0, nsum[3] = {0, 0, 0}, asum[3] = {0, 0, 0};
     for (int s0 = 0; s0 < spp; s0 += ICG_PACKET) {
-        int n = spp - s0 < ICG_PACKET ? spp - s0 : ICG_PACKET;
+        int m = spp - s0 < ICG_PACKET ? spp - s0 : ICG_PACKET, n = 0;
         icg_path paths[ICG_PACKET];
-        float org[ICG_PACKET][3], dir[ICG_PACKET][3];
-        for (int i = 0; i < n; i++) {
+        float org[ICG_PACKET][3], dir[ICG_PACKET][3], tmax[ICG_PACKET];
+        for (int j = 0; j < m; j++) {
+            int i = n;
             paths[i].counts = counts;
             paths[i].err = &job->errors[thread];
             paths[i].failed = false;
             paths[i].scratch = job->scratch[thread];
             paths[i].cache_counts = job->cache_counts[thread];
             /* sample s of every pixel uses the same fixed light positions */
-            paths[i].pattern = (uint32_t)icg_hash_mix(opt->seed * 0x9e3779b97f4a7c15ULL + (uint64_t)(s0 + i));
-            icg_rng_seed_sample(&paths[i].rng, opt->seed, pixel, (uint64_t)(s0 + i));
-            double x, y;
-            sample_position(px, py, s0 + i, spp, strata, opt->pixel_jitter, &paths[i].rng, job->width, job->height, &x, &y);
-            icg_view_ray(job->view, x, y, org[i], dir[i]);
+            paths[i].pattern = (uint32_t)icg_hash_mix(opt->seed * 0x9e3779b97f4a7c15ULL + (uint64_t)(s0 + j));
+            icg_rng_seed_sample(&paths[i].rng, opt->seed, pixel, (uint64_t)(s0 + j));
+            double x, y, o[3], d[3], t;
+            sample_position(px, py, s0 + j, spp, strata, opt->pixel_jitter, &paths[i].rng, job->width, job->height, &x, &y);
+            if (!icg_view_ray(job->view, x, y, o, d, &t))
+                continue; /* no ray: a black sample */
+            for (int k = 0; k < 3; k++) {
+                org[i][k] = (float)o[k];
+                dir[i][k] = (float)d[k];
+            }
+            tmax[i] = (float)t;
+            n++;
         }
+        rays += n;
+        if (n == 0)
+            continue;
         icg_hit hits[ICG_PACKET];
         bool found[ICG_PACKET];
         if (n > 1)
             icg_scene_intersect_packet(job->in->scene, n, (const float(*)[3])org, (const float(*)[3])dir, 0,
                                        INFINITY, hits, found);
         else
-            found[0] = icg_scene_intersect(job->in->scene, org[0], dir[0], 0, INFINITY, &hits[0]);
+            found[0] = icg_scene_intersect(job->in->scene, org[0], dir[0], 0, tmax[0], &hits[0]);
         for (int i = 0; i < n; i++) {
             float rad[3];
             icg_first_hit first;
-            icg_integrator_camera(job->in, &paths[i], org[i], dir[i], found[i] ? &hits[i] : NULL, rad,
+            /* a hit beyond the aft clipping plane (-va) is no hit */
+            icg_integrator_camera(job->in, &paths[i], org[i], dir[i], found[i] ? &hits[i] : NULL, tmax[i], rad,
                                   opt->aovs ? &first : NULL);
             if (paths[i].failed) {
                 atomic_store(&job->failed, 1);
-                return false;
+                return -1;
             }
             for (int k = 0; k < 3; k++)
                 sum[k] += isfinite(rad[k]) ? rad[k] : 0.0;
@@ -141,7 +155,7 @@ static bool render_pixel(frame_job *job, int px, int py, int thread)
         if (job->albedo)
             job->albedo[3 * pixel + k] = (float)(asum[k] / spp);
     }
-    return true;
+    return rays;
 }
 
 /* The thread's cache hits and misses so far, into the cache's counters. */
@@ -159,7 +173,7 @@ static void render_tile(frame_job *job, int tile, int thread)
     int y1 = y0 + TILE < job->height ? y0 + TILE : job->height;
     for (int py = y0; py < y1; py++)
         for (int px = x0; px < x1; px++)
-            if (!render_pixel(job, px, py, thread))
+            if (render_pixel(job, px, py, thread) < 0)
                 return;
     hand_over_counts(job, thread);
     icg_progress_add(&job->progress, (uint64_t)(x1 - x0) * (uint64_t)(y1 - y0));
@@ -170,15 +184,18 @@ static void render_chunk(frame_job *job, int unit, int thread)
 {
     const icg_pixel_schedule *sc = job->schedule;
     uint32_t begin = (uint32_t)unit * sc->chunk, end = begin + sc->chunk < sc->count ? begin + sc->chunk : sc->count;
+    uint64_t seen = 0; /* pixels with a camera ray: the stop rule counts those */
     for (uint32_t i = begin; i < end; i++) {
         uint32_t p = sc->order[i];
-        if (!render_pixel(job, (int)(p % (uint32_t)job->width), (int)(p / (uint32_t)job->width), thread))
+        int rays = render_pixel(job, (int)(p % (uint32_t)job->width), (int)(p / (uint32_t)job->width), thread);
+        if (rays < 0)
             return;
+        seen += rays > 0;
         if (sc->traced)
             sc->traced[p] = 1;
     }
     hand_over_counts(job, thread); /* the stop rule reads the cache's counters */
-    uint64_t done = atomic_fetch_add(&job->pixels_done, end - begin) + (end - begin);
+    uint64_t done = atomic_fetch_add(&job->pixels_done, seen) + seen;
     icg_progress_add(&job->progress, end - begin);
     if (sc->stop && sc->stop(sc->user, done))
         atomic_store(&job->stopped, 1);
