@@ -10,7 +10,7 @@
 
 #include "render.h"
 
-enum { VALUES = 13, STEPS = 512 }; /* vp, dir, vu, vh, vv, vs, vl; table steps per segment */
+enum { VALUES = 15, STEPS = 512 }; /* vp, dir, vu, vh, vv, vs, vl, vo, va; table steps per segment */
 
 static double len3(const double *a) { return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
 
@@ -28,19 +28,20 @@ static void to_values(const icg_view *v, double x[VALUES])
         x[3 + k] = v->vd[k] / d;
         x[6 + k] = v->vu[k] / u;
     }
-    x[9] = v->vh, x[10] = v->vv, x[11] = v->vs, x[12] = v->vl;
+    x[9] = v->vh, x[10] = v->vv, x[11] = v->vs, x[12] = v->vl, x[13] = v->vo, x[14] = v->va;
 }
 
-static void to_view(const double x[VALUES], icg_view *v)
+static void to_view(const double x[VALUES], icg_view_type type, icg_view *v)
 {
     icg_view_default(v);
+    v->type = type;
     double d = len3(x + 3), u = len3(x + 6);
     for (int k = 0; k < 3; k++) {
         v->vp[k] = x[k];
         v->vd[k] = x[3 + k] / d;
         v->vu[k] = x[6 + k] / u;
     }
-    v->vh = x[9], v->vv = x[10], v->vs = x[11], v->vl = x[12];
+    v->vh = x[9], v->vv = x[10], v->vs = x[11], v->vl = x[12], v->vo = fmax(x[13], 0), v->va = fmax(x[14], 0);
 }
 
 typedef struct {
@@ -122,6 +123,10 @@ icg_status icg_path_make(const icg_view *keys, int key_count, const icg_path_opt
         return icg_error_set(err, ICG_ERR_INPUT, "a camera path needs at least 2 key views, got %d", key_count);
     if (opt->frames == 1 || opt->frames < 0 || (opt->frames == 0 && !(opt->speed > 0)))
         return icg_error_set(err, ICG_ERR_INPUT, "give --frames N (at least 2) or --speed V (greater than 0)");
+    for (int i = 1; i < key_count; i++)
+        if (keys[i].type != keys[0].type)
+            return icg_error_set(err, ICG_ERR_INPUT, "key views 1 and %d have different view types (-vt%c, -vt%c): a path keeps one",
+                                 i + 1, (char)keys[0].type, (char)keys[i].type);
     spline s;
     memset(&s, 0, sizeof s);
     double *table = NULL;
@@ -167,7 +172,7 @@ icg_status icg_path_make(const icg_view *keys, int key_count, const icg_path_opt
             eval_segment(&s, seg, ((lo % STEPS) + frac) / STEPS, x);
             if (f == 0 || f == n - 1) /* the ends are the key views exactly */
                 memcpy(x, s.x[f == 0 ? 1 : key_count], sizeof x);
-            to_view(x, &out[f]);
+            to_view(x, keys[0].type, &out[f]);
             if (!(len3(x + 3) > 1e-6) || !(len3(x + 6) > 1e-6))
                 st = icg_error_set(err, ICG_ERR_INPUT, "the view direction vanishes near frame %d: add key views where the path turns", f);
             else
