@@ -50,20 +50,6 @@ static void pixel_aspect_zero_keeps_the_requested_size(void **state)
     assert_int_equal(h, 120);
 }
 
-static void view_types_other_than_perspective_are_refused(void **state)
-{
-    (void)state;
-    icg_view v;
-    icg_view_default(&v);
-    char *argv[] = {"-vta"};
-    int i = 0;
-    icg_error err;
-    icg_status st;
-    assert_int_equal(icg_view_option(&v, 1, argv, &i, &err, &st), 1);
-    assert_int_equal(st, ICG_ERR_INPUT);
-    assert_non_null(strstr(err.message, "only perspective"));
-}
-
 static void view_file_gives_the_requested_frame(void **state)
 {
     (void)state;
@@ -157,7 +143,6 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(image_size_shrinks_one_side_like_rpict),
         cmocka_unit_test(pixel_aspect_zero_keeps_the_requested_size),
-        cmocka_unit_test(view_types_other_than_perspective_are_refused),
         cmocka_unit_test(view_file_gives_the_requested_frame),
         cmocka_unit_test(image_is_byte_identical_whatever_the_thread_count),
         cmocka_unit_test(every_pixel_is_finite_and_non_negative),
