@@ -77,6 +77,9 @@ typedef struct {
     float ext[3];         /* extinction per unit distance of the medium the ray is in (a dielectric's) */
     icg_clipset clip;     /* what it does not see inside antimatter */
     float weight;         /* the luminance of every coefficient so far: what the pixel sees of this ray */
+    float reach;          /* how far the ray may go before the view's aft clipping plane (-va), as
+                             Radiance's rmax: a camera ray's, passed on through surfaces
+                             (transmissions, illum, antimatter), never to a reflection; INFINITY: none */
 } ray_state;
 
 static void trace(const icg_integrator *in, icg_path *path, const float org[3], const float dir[3],
@@ -108,6 +111,8 @@ static ray_state specular_child(const ray_state *st, float coefficient, bool see
 {
     ray_state c = *st;
     c.reflections += reflects;
+    if (reflects)
+        c.reach = INFINITY;
     c.depth++;
     c.count_emitters = see_emitters;
     c.weight *= coefficient;
@@ -188,6 +193,7 @@ static void shade_indirect(const icg_integrator *in, icg_path *path, const icg_h
                            float out[3])
 {
     ray_state child = *st;
+    child.reach = INFINITY;
     child.bounces--;
     child.reflections++; /* a diffuse reflection counts for -lr as well, as in Radiance */
     child.depth++;
@@ -518,13 +524,26 @@ static void trace(const icg_integrator *in, icg_path *path, const float org[3], 
                   const ray_state *st_in, float out[3], float *distance)
 {
     const ray_state *st = st_in;
-    ray_state local; /* settle() changes what the ray is blind to */
+    ray_state local; /* settle() changes what the ray is blind to; the reach is shortened */
     icg_hit hit;
-    bool found = icg_scene_intersect(in->scene, org, dir, 0, INFINITY, &hit);
+    bool found = icg_scene_intersect(in->scene, org, dir, 0, st->reach, &hit);
     if (found && in->has_antimatter) {
         local = *st_in;
         st = &local;
-        found = settle(in, dir, INFINITY, &hit, &local);
+        found = settle(in, dir, st_in->reach, &hit, &local);
+    }
+    if (found && isfinite(st->reach)) {
+        if (st != &local) {
+            local = *st_in;
+            st = &local;
+        }
+        local.reach -= hit.t;
+    }
+    if (!found && isfinite(st->reach)) {
+        out[0] = out[1] = out[2] = 0; /* beyond the aft clipping plane: black, as in rpict */
+        if (distance)
+            *distance = INFINITY;
+        return;
     }
     if (!found) {
         icg_scene_background(in->scene, dir, st->count_emitters, out);
@@ -563,13 +582,15 @@ void icg_integrator_camera(const icg_integrator *in, icg_path *path, const float
     }
     /* what is random below the camera hit follows from the point it hit */
     icg_rng_seed_point(&path->rng, hit->pos, ((uint64_t)path->pattern << 8) ^ SALT_CAMERA);
-    ray_state st = {.bounces = in->opt->ambient_bounces, .count_emitters = true, .fine = true, .weight = 1.0f};
+    ray_state st = {.bounces = in->opt->ambient_bounces, .count_emitters = true, .fine = true, .weight = 1.0f,
+                    .reach = tmax};
     icg_hit seen = *hit;
     if (in->has_antimatter && !settle(in, dir, tmax, &seen, &st)) {
         camera_miss(in, dir, tmax, radiance, first);
         return;
     }
     hit = &seen;
+    st.reach -= hit->t; /* what goes on through the surface has the rest (INFINITY stays) */
     shade(in, path, dir, hit, &st, radiance);
     absorb(in, hit, &st, radiance);
     if (first) {

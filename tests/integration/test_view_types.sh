@@ -75,25 +75,36 @@ red sphere near 0 0 4 0 2 0 0.5
 void glow green 0 0 4 0 1 0 0
 green sphere far 0 0 4 0 6 0 2.5
 EOF
+# the same behind a pane of glass: what goes through it keeps the rest of
+# the distance to the aft plane (Radiance's rmax), its reflection has none
+{
+    cat "$tmp/glows.rad"
+    echo "void glass pane 0 0 3 0.8 0.8 0.8"
+    echo "pane polygon p 0 0 12 -3 1 -3 3 1 -3 3 1 3 -3 1 3"
+} > "$tmp/glass.rad"
 oconv "$tmp/glows.rad" > "$tmp/glows.oct"
+oconv "$tmp/glass.rad" > "$tmp/glass.oct"
 renders=(
-    "-vta -vh 360 -vv 360|40 30"
-    "-vta -vd 0 1 0.3 -vh 180 -vv 120 -vs 0.1|40 30"
-    "-vth -vh 180 -vv 180|33 33"
-    "-vtc -vh 360 -vv 90|64 24"
-    "-vtl -vh 4 -vv 3|40 40"
-    "-vts -vh 250 -vv 200|40 40"
-    "-vtv -vh 60 -vv 45 -vo 3|40 40"
-    "-vtv -vh 60 -vv 45 -va 4|40 40"
-    "-vta -vh 360 -vv 360 -vo 3 -va 5|36 36"
+    "glows|-vta -vh 360 -vv 360|40 30"
+    "glows|-vta -vd 0 1 0.3 -vh 180 -vv 120 -vs 0.1|40 30"
+    "glows|-vth -vh 180 -vv 180|33 33"
+    "glows|-vtc -vh 360 -vv 90|64 24"
+    "glows|-vtl -vh 4 -vv 3|40 40"
+    "glows|-vts -vh 250 -vv 200|40 40"
+    "glows|-vtv -vh 60 -vv 45 -vo 3|40 40"
+    "glows|-vtv -vh 60 -vv 45 -va 4|40 40"
+    "glows|-vta -vh 360 -vv 360 -vo 3 -va 5|36 36"
+    "glass|-vtv -vh 60 -vv 45 -va 4|40 40"
+    "glass|-vta -vh 360 -vv 360 -va 4|36 36"
+    "glass|-vtv -vh 60 -vv 45 -vo 1.5 -va 4|40 40"
 )
 for c in "${renders[@]}"; do
-    IFS='|' read -r opts size <<<"$c"
+    IFS='|' read -r scene opts size <<<"$c"
     read -r x y <<<"$size"
     # shellcheck disable=SC2086
-    rpict $opts -x "$x" -y "$y" -ps 1 -pj 0 -ab 0 -w "$tmp/glows.oct" > "$tmp/r.hdr"
+    rpict $opts -x "$x" -y "$y" -ps 1 -pj 0 -ab 0 -w "$tmp/$scene.oct" > "$tmp/r.hdr"
     # shellcheck disable=SC2086
-    "$ICGRID" render $opts -x "$x" -y "$y" -pj 0 -q -o "$tmp/i.hdr" --stats "$tmp/i.json" "$tmp/glows.rad"
+    "$ICGRID" render $opts -x "$x" -y "$y" -pj 0 -q -o "$tmp/i.hdr" --stats "$tmp/i.json" "$tmp/$scene.rad"
     theirs=$(getinfo -d < "$tmp/r.hdr" | awk '{print $4 "x" $2}')
     ours=$(awk -F'[:,]' '/"width"/ {w = $2 + 0} /"height"/ {h = $2 + 0} END {print w "x" h}' "$tmp/i.json")
     if [[ $ours != "$theirs" ]]; then
@@ -110,10 +121,10 @@ for c in "${renders[@]}"; do
         END { printf "%d %d %d %d\n", n, NR, black, bad }')
     read -r differ pixels black bad <<<"$verdict"
     if ((differ * 50 > pixels || bad * 50 > pixels)); then
-        echo "FAIL render of $opts: $differ of $pixels pixels differ from rpict's, $bad differ in being black"
+        echo "FAIL render of $scene $opts: $differ of $pixels pixels differ from rpict's, $bad differ in being black"
         failed=1
     else
-        echo "test_view_types: render $opts ($ours): $differ of $pixels pixels differ from rpict's, $black black"
+        echo "test_view_types: render $scene $opts ($ours): $differ of $pixels pixels differ from rpict's, $black black"
     fi
 done
 if [[ $failed -ne 0 ]]; then
