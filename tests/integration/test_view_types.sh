@@ -7,20 +7,58 @@
 # image size of a render equals rpict's for each type. (3) Renders of a scene
 # of glows only (no lighting, so each pixel's value is exact): icgrid's
 # pixels equal rpict's (-ps 1 -pj 0), so fisheye corners are black, -vo
-# clips what is near and -va blacks out what is far.
-# Skips (exit 0) only when pyradiance is missing.
+# clips what is near and -va blacks out what is far. (0) The command line:
+# options and view file lines apply in order, as in rpict.
+# Without pyradiance only the command-line checks (0) run.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 : "${ICGRID:?set ICGRID to bin/icgrid}" "${TOOLS:?set TOOLS to the tools folder (build/tools)}"
-# shellcheck source=tests/radiance/env.sh
-. tests/radiance/env.sh
-if ! radiance_env 2>/dev/null; then
-    echo "test_view_types: skipped: pyradiance is not installed"
-    exit 0
-fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 failed=0
+fail=0
+# shellcheck source=tests/integration/check.sh
+. tests/integration/check.sh
+
+# (0) the command line, without Radiance: options apply in order, a view
+# file's lines too (rpict -vf), --frame takes one line; bad views say why
+printf 'void glow g 0 0 4 1 1 1 0\ng sphere s 0 0 4 0 5 0 1\n' > "$tmp/s.rad"
+printf -- '-vtv -vh 40 -vv 40\nrpict -x 10 -vtv -vh 60 -vv 30 s.oct\n' > "$tmp/path.vf"
+size_of() { awk -F'[:,]' '/"width"/ {w = $2 + 0} /"height"/ {h = $2 + 0} END {print w "x" h}' "$tmp/st.json"; }
+expect_size() {
+    local what=$1 want=$2
+    shift 2
+    check "$what" 0 "" "$ICGRID" render "$@" -x 64 -y 64 -q -o "$tmp/o.hdr" --stats "$tmp/st.json" "$tmp/s.rad"
+    if [[ $(size_of) != "$want" ]]; then
+        echo "FAIL $what: $(size_of), expected $want"
+        fail=$((fail + 1))
+    fi
+}
+expect_size "-vf applies every line in order" 64x30 -vf "$tmp/path.vf"
+expect_size "--frame 0 takes the first line alone" 64x64 -vf "$tmp/path.vf" --frame 0
+expect_size "options after -vf override it" 64x15 -vf "$tmp/path.vf" -vv 30 -vh 60 -vv 15
+expect_size "-vf overrides options before it" 64x30 -vh 10 -vf "$tmp/path.vf"
+expect_size "an angular fisheye is as wide as its angles" 64x32 -vta -vh 180 -vv 90
+check "a camera path without --frame is noted" 0 "has 2 view lines: all applied in order" \
+    "$ICGRID" render -vf "$tmp/path.vf" -x 8 -y 8 -o "$tmp/o.hdr" "$tmp/s.rad"
+check "an unknown view type" 2 "-vt: unknown view type 'q'; Radiance's are v l c h a s" \
+    "$ICGRID" render -vtq -o "$tmp/o.hdr" "$tmp/s.rad"
+check "no -vtp in Radiance 6.0" 2 "unknown view type 'p'" "$ICGRID" render -vtp -o "$tmp/o.hdr" "$tmp/s.rad"
+check "a fisheye wider than 360 degrees" 2 "-vh 400 must be at most 360 degrees" \
+    "$ICGRID" render -vta -vh 400 -o "$tmp/o.hdr" "$tmp/s.rad"
+check "-va before -vo" 2 "clipping distances -vo 2 -va 1" "$ICGRID" render -vo 2 -va 1 -o "$tmp/o.hdr" "$tmp/s.rad"
+echo "-vtx" > "$tmp/bad.vf"
+check "a bad view file line" 2 "bad.vf:1: -vt: unknown view type 'x'" \
+    "$ICGRID" render -vf "$tmp/bad.vf" -o "$tmp/o.hdr" "$tmp/s.rad"
+[[ $fail -eq 0 ]] || failed=1
+
+# shellcheck source=tests/radiance/env.sh
+. tests/radiance/env.sh
+if ! radiance_env 2>/dev/null; then
+    echo "test_view_types: skipped the comparisons with Radiance: pyradiance is not installed"
+    [[ $failed -eq 0 ]] || echo "test_view_types: FAILED"
+    exit "$failed"
+fi
 
 # (1) rays, view by view: "options | -x -y"
 printf 'rview -vtv -vp 1 2 3 -vd 0 1 0 -vh 40\nVIEW= -vta -vh 200 -vv 190 -vs 0.1\n' > "$tmp/two.vf"
@@ -51,7 +89,7 @@ for c in "${views[@]}"; do
         # shellcheck disable=SC2086
         if ! out=$("$TOOLS/viewrays" --compare "$tmp/vwrays.ff" $opts -x "$x" -y "$y" -pa "$pa" 2>&1); then
             echo "FAIL rays of $opts -x $x -y $y -pa $pa:"
-            sed 's/^/  | /' <<<"$out"
+            while IFS= read -r line; do echo "  | $line"; done <<<"$out"
             failed=1
         fi
         # shellcheck disable=SC2086
