@@ -78,7 +78,8 @@ icg_status icg_cal_state_create(const icg_cal *cal, icg_cal_state **state, icg_e
 void icg_cal_state_free(icg_cal_state *state);
 
 /* Forgets the variables computed for the previous ray (Radiance's eclock):
- * call once per new set of channel values. */
+ * call once per new set of channel values or of real arguments (a variable
+ * such as A1 = arg(1) is cached like any other). */
 void icg_cal_state_new_ray(icg_cal_state *state);
 
 /* Value of a compiled expression. */
@@ -88,6 +89,12 @@ double icg_cal_eval(const icg_cal *cal, icg_cal_expr expr, icg_cal_state *state,
  * for a name that is a variable, its value (argv ignored). */
 double icg_cal_call(const icg_cal *cal, icg_cal_expr fn, const double *argv, int argc, icg_cal_state *state,
                     const icg_cal_env *env);
+
+/* Warnings of loading and finalizing (a redefinition, a definition hiding a
+ * built-in, a ':' constant that depends on ray values), in order, at most 32;
+ * the host may print them once. icg_cal_warning gives NULL for i out of range. */
+int icg_cal_warning_count(const icg_cal *cal);
+const char *icg_cal_warning(const icg_cal *cal, int i);
 
 /* Evaluations that hit a domain error, a division by zero or the depth
  * limit since the state was created. */
