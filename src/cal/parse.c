@@ -629,8 +629,16 @@ static void start(parser *p, icg_cal *cal, const char *text, const char *origin,
     p->s = text;
     p->line = 1;
     p->err = err;
-    p->oname = origin ? origin : "(string)";
-    p->origin = icg_cal_origin(cal, origin);
+    /* "scene.rad:12": the text starts at line 12 of scene.rad */
+    char name[512];
+    snprintf(name, sizeof name, "%s", origin ? origin : "(string)");
+    char *colon = strrchr(name, ':');
+    if (colon && colon[1] && strspn(colon + 1, "0123456789") == strlen(colon + 1) && strlen(colon + 1) < 9) {
+        p->line = atoi(colon + 1);
+        *colon = '\0';
+    }
+    p->oname = name;
+    p->origin = icg_cal_origin(cal, name);
     if (p->origin < 0) {
         p->cline = 1;
         fail(p, ICG_ERR_NOMEM, "out of memory");
