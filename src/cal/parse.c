@@ -237,8 +237,8 @@ static bool push_arg(parser *p, int32_t n)
  * stored contiguously, since nested calls add their own arguments meanwhile. */
 static int32_t call_args(parser *p, int32_t call, const char *fname, int *h)
 {
-    int32_t local[256], *list = local;
-    int cap = 256, n = 0, line = p->cline;
+    int32_t local[16], *list = local; /* small: this frame repeats per nesting level */
+    int cap = 16, n = 0, line = p->cline;
     *h = 0;
     do {
         advance(p);

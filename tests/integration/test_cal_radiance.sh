@@ -18,7 +18,7 @@ radiance_env
 caleval=${TOOLS:-build/tools}/caleval
 [[ -x $caleval ]] || { echo "test_cal_radiance: $caleval is not built (make ${TOOLS:-build/tools}/caleval)" >&2; exit 2; }
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/icgrid-cal.XXXXXX")
-[[ -n ${KEEP:-} ]] || trap 'rm -rf "$tmp"' EXIT; echo "$tmp"
+if [[ -n ${KEEP:-} ]]; then echo "keeping $tmp"; else trap 'rm -rf "$tmp"' EXIT; fi
 failed=0
 
 pure=(
