@@ -14,7 +14,7 @@
 #define ICG_CAL_MAX_HEIGHT 1000
 /* Expression levels on the C stack of one evaluation (sum of the heights of
  * the bodies entered); with ICG_CAL_MAX_DEPTH it bounds the stack a thread needs. */
-#define ICG_CAL_MAX_FRAMES 16384
+#define ICG_CAL_MAX_FRAMES 8192
 /* Arguments remembered per call (as Radiance does for its first ten; later
  * ones are evaluated again when used again, which gives the same value). */
 #define ICG_CAL_ARG_CACHE 64
