@@ -153,7 +153,7 @@ icg_status icg_gen_optarg(const char *prog, int argc, const char *const *argv, i
 icg_status icg_gen_optreal(const char *prog, int argc, const char *const *argv, int *i, double *v,
                            icg_error *err)
 {
-    const char *word;
+    const char *word = NULL;
     int at = *i;
     icg_status st = icg_gen_optarg(prog, argc, argv, i, &word, err);
     if (st)

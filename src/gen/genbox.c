@@ -146,7 +146,7 @@ icg_status icg_gen_genbox(int argc, const char *const *argv, const char *dir, ic
                 return icg_error_set(err, ICG_ERR_INPUT, "genbox: %s must be above 0, got %s", opt, argv[i]);
             break;
         case 'n': {
-            const char *word;
+            const char *word = NULL;
             if ((st = icg_gen_optarg("genbox", argc, argv, &i, &word, err)))
                 return st;
             if ((st = icg_gen_int("genbox", "the number of segments (-n)", word, 1, MAX_SEGMENTS, &nsegs, err)))

@@ -115,7 +115,7 @@ static icg_status parse(icg_gen_daylit *d, int argc, const char *const *argv, ic
             d->sun = o[0] == '+';
             break;
         case 'y': {
-            const char *w;
+            const char *w = NULL;
             long y;
             if ((st = icg_gen_optarg("gendaylit", argc, argv, &i, &w, err)) ||
                 (st = icg_gen_int("gendaylit", "the year (-y)", w, 0, 9999, &y, err)))
@@ -428,7 +428,10 @@ static icg_status compute(icg_gen_daylit *d, double *diffnorm, double *solarrad,
     }
     if (st || d->done)
         return st;
-    if (!(d->epsilon >= 1.0 && d->epsilon < 12.01 && isfinite(d->delta)))
+    /* zero irradiance with the sun down leaves epsilon 0/0: Radiance then
+     * takes the clearest category and prints a black sky, and so does this */
+    bool black = isnan(d->epsilon) && d->diffuse_irr + d->direct_irr == 0;
+    if (!black && !(d->epsilon >= 1.0 && d->epsilon < 12.01 && isfinite(d->delta)))
         return icg_error_set(err, ICG_ERR_INPUT,
                              "gendaylit: no sky can be made from these values (sky clearness %g, brightness %g; "
                              "zero irradiance with the sun below the horizon?)",

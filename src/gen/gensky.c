@@ -159,7 +159,7 @@ static icg_status parse(sky *s, int argc, const char *const *argv, icg_error *er
             s->type = UNIFORM;
             break;
         case 'y': {
-            const char *w;
+            const char *w = NULL;
             long y;
             if ((st = icg_gen_optarg("gensky", argc, argv, &i, &w, err)) ||
                 (st = icg_gen_int("gensky", "the year (-y)", w, 0, 9999, &y, err)))
