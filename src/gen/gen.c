@@ -141,24 +141,23 @@ icg_status icg_gen_int(const char *prog, const char *what, const char *word, lon
     return ICG_OK;
 }
 
-icg_status icg_gen_optarg(const char *prog, int argc, const char *const *argv, int *i, const char **word,
-                          icg_error *err)
+icg_status icg_gen_optarg(const char *prog, const char *opt, int argc, const char *const *argv, int *i,
+                          const char **word, icg_error *err)
 {
     if (*i + 1 >= argc)
-        return icg_error_set(err, ICG_ERR_INPUT, "%s: option %s needs a value after it", prog, argv[*i]);
+        return icg_error_set(err, ICG_ERR_INPUT, "%s: option %s needs a value after it", prog, opt);
     *word = argv[++*i];
     return ICG_OK;
 }
 
-icg_status icg_gen_optreal(const char *prog, int argc, const char *const *argv, int *i, double *v,
-                           icg_error *err)
+icg_status icg_gen_optreal(const char *prog, const char *opt, int argc, const char *const *argv, int *i,
+                           double *v, icg_error *err)
 {
     const char *word = NULL;
-    int at = *i;
-    icg_status st = icg_gen_optarg(prog, argc, argv, i, &word, err);
+    icg_status st = icg_gen_optarg(prog, opt, argc, argv, i, &word, err);
     if (st)
         return st;
     char what[64];
-    snprintf(what, sizeof what, "the value of %.40s", argv[at]);
+    snprintf(what, sizeof what, "the value of %.40s", opt);
     return icg_gen_real(prog, what, word, v, err);
 }

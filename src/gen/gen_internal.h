@@ -25,14 +25,14 @@ icg_status icg_gen_real(const char *prog, const char *what, const char *word, do
 icg_status icg_gen_int(const char *prog, const char *what, const char *word, long lo, long hi, long *v,
                        icg_error *err);
 
-/* The argument after option argv[*i] (advancing *i), or an error naming the
- * option when the list ends first. */
-icg_status icg_gen_optarg(const char *prog, int argc, const char *const *argv, int *i, const char **word,
-                          icg_error *err);
+/* The argument after argv[*i] (advancing *i), a value of option opt, or an
+ * error naming opt when the list ends first. */
+icg_status icg_gen_optarg(const char *prog, const char *opt, int argc, const char *const *argv, int *i,
+                          const char **word, icg_error *err);
 
 /* The same, read as a real number. */
-icg_status icg_gen_optreal(const char *prog, int argc, const char *const *argv, int *i, double *v,
-                           icg_error *err);
+icg_status icg_gen_optreal(const char *prog, const char *opt, int argc, const char *const *argv, int *i,
+                           double *v, icg_error *err);
 
 /* The generators; argv[0] is the generator's name.  Each appends to out and
  * may leave partial text on error (icg_gen_run trims it). */

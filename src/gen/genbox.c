@@ -140,14 +140,14 @@ icg_status icg_gen_genbox(int argc, const char *const *argv, const char *dir, ic
         case 'b':
             if (opt[1] == 'r')
                 b.rounde = 1;
-            if ((st = icg_gen_optreal("genbox", argc, argv, &i, &b.bevel, err)))
+            if ((st = icg_gen_optreal("genbox", opt, argc, argv, &i, &b.bevel, err)))
                 return st;
             if (!(b.bevel > 0))
                 return icg_error_set(err, ICG_ERR_INPUT, "genbox: %s must be above 0, got %s", opt, argv[i]);
             break;
         case 'n': {
             const char *word = NULL;
-            if ((st = icg_gen_optarg("genbox", argc, argv, &i, &word, err)))
+            if ((st = icg_gen_optarg("genbox", opt, argc, argv, &i, &word, err)))
                 return st;
             if ((st = icg_gen_int("genbox", "the number of segments (-n)", word, 1, MAX_SEGMENTS, &nsegs, err)))
                 return st;

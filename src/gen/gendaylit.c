@@ -105,7 +105,7 @@ static icg_status parse(icg_gen_daylit *d, int argc, const char *const *argv, ic
         double v[7];
         switch (o[1]) {
         case 'd':
-            if ((st = icg_gen_optreal("gendaylit", argc, argv, &i, &v[0], err)))
+            if ((st = icg_gen_optreal("gendaylit", o, argc, argv, &i, &v[0], err)))
                 return st;
             /* a dew point outside -40..40 C falls back to the default, as in Radiance */
             d->dewpoint = v[0] < -40 || v[0] > 40 ? DEFAULT_DEWPOINT : v[0];
@@ -117,7 +117,7 @@ static icg_status parse(icg_gen_daylit *d, int argc, const char *const *argv, ic
         case 'y': {
             const char *w = NULL;
             long y;
-            if ((st = icg_gen_optarg("gendaylit", argc, argv, &i, &w, err)) ||
+            if ((st = icg_gen_optarg("gendaylit", o, argc, argv, &i, &w, err)) ||
                 (st = icg_gen_int("gendaylit", "the year (-y)", w, 0, 9999, &y, err)))
                 return st;
             d->year = (int)y;
@@ -126,7 +126,7 @@ static icg_status parse(icg_gen_daylit *d, int argc, const char *const *argv, ic
         case 'R': /* read and unused, as in Radiance */
         case 'b':
         case 't':
-            if ((st = icg_gen_optreal("gendaylit", argc, argv, &i, &v[0], err)))
+            if ((st = icg_gen_optreal("gendaylit", o, argc, argv, &i, &v[0], err)))
                 return st;
             break;
         case 'c':
@@ -141,7 +141,7 @@ static icg_status parse(icg_gen_daylit *d, int argc, const char *const *argv, ic
             break;
         case 'l':
             for (int k = 0; k < 7; k++)
-                if ((st = icg_gen_optreal("gendaylit", argc, argv, &i, &v[k], err)))
+                if ((st = icg_gen_optreal("gendaylit", o, argc, argv, &i, &v[k], err)))
                     return st;
             for (int k = 0; k < 4; k++)
                 d->locus[k] = d->locus[k + 4] = (float)v[k];
@@ -152,13 +152,13 @@ static icg_status parse(icg_gen_daylit *d, int argc, const char *const *argv, ic
             d->suppress_warnings = true;
             break;
         case 'g':
-            if ((st = icg_gen_optreal("gendaylit", argc, argv, &i, &d->gprefl, err)))
+            if ((st = icg_gen_optreal("gendaylit", o, argc, argv, &i, &d->gprefl, err)))
                 return st;
             break;
         case 'a':
         case 'o':
         case 'm':
-            if ((st = icg_gen_optreal("gendaylit", argc, argv, &i, &v[0], err)))
+            if ((st = icg_gen_optreal("gendaylit", o, argc, argv, &i, &v[0], err)))
                 return st;
             if (fabs(v[0]) > 360)
                 return icg_error_set(err, ICG_ERR_INPUT, "gendaylit: %s takes degrees from -360 to 360, got %s", o,
@@ -167,7 +167,7 @@ static icg_status parse(icg_gen_daylit *d, int argc, const char *const *argv, ic
                 v[0] * (ICG_GEN_PI / 180);
             break;
         case 'O':
-            if ((st = icg_gen_optreal("gendaylit", argc, argv, &i, &v[0], err)))
+            if ((st = icg_gen_optreal("gendaylit", o, argc, argv, &i, &v[0], err)))
                 return st;
             if (!(v[0] > -1 && v[0] < 3))
                 return icg_error_set(err, ICG_ERR_INPUT,
@@ -180,8 +180,8 @@ static icg_status parse(icg_gen_daylit *d, int argc, const char *const *argv, ic
         case 'W':
         case 'L':
         case 'G':
-            if ((st = icg_gen_optreal("gendaylit", argc, argv, &i, &v[0], err)) ||
-                (st = icg_gen_optreal("gendaylit", argc, argv, &i, &v[1], err)))
+            if ((st = icg_gen_optreal("gendaylit", o, argc, argv, &i, &v[0], err)) ||
+                (st = icg_gen_optreal("gendaylit", o, argc, argv, &i, &v[1], err)))
                 return st;
             have_sky = true;
             d->input = o[1] == 'P' ? 0 : o[1] == 'W' ? 1 : o[1] == 'L' ? 2 : 3;
@@ -197,13 +197,13 @@ static icg_status parse(icg_gen_daylit *d, int argc, const char *const *argv, ic
             }
             break;
         case 'E':
-            if ((st = icg_gen_optreal("gendaylit", argc, argv, &i, &d->global_irr, err)))
+            if ((st = icg_gen_optreal("gendaylit", o, argc, argv, &i, &d->global_irr, err)))
                 return st;
             have_sky = true;
             d->input = 4;
             break;
         case 'i': {
-            if ((st = icg_gen_optreal("gendaylit", argc, argv, &i, &v[0], err)))
+            if ((st = icg_gen_optreal("gendaylit", o, argc, argv, &i, &v[0], err)))
                 return st;
             if (v[0] < 0)
                 return icg_error_set(err, ICG_ERR_INPUT, "gendaylit: time interval negative (-i %s)", argv[i]);

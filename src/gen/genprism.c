@@ -56,7 +56,7 @@ static icg_status read_points(prism *p, const char *file, const char *dir, icg_e
         return icg_error_prefix(err, "genprism: ");
     FILE *fp = fopen(path, "r");
     if (!fp)
-        return icg_error_set(err, ICG_ERR_IO, "genprism: cannot open the point file %s: %s", path, strerror(errno));
+        return icg_error_set(err, ICG_ERR_INPUT, "genprism: cannot open the point file %s: %s", path, strerror(errno));
     int cap = 0;
     char word[2][128];
     for (;;) {
@@ -289,12 +289,13 @@ static icg_status build(prism *p, int argc, const char *const *argv, const char 
         return icg_error_set(err, ICG_ERR_INPUT, "genprism: not enough vertices (%d; a prism needs 3 or more)", p->n);
     double radius = 0.0;
     for (; an < argc; an++) {
-        if (argv[an][0] != '-')
-            return usage("expected an option, got", argv[an], err);
-        switch (argv[an][1]) {
+        const char *opt = argv[an];
+        if (opt[0] != '-')
+            return usage("expected an option, got", opt, err);
+        switch (opt[1]) {
         case 'l':
             for (int k = 0; k < 3; k++)
-                if ((st = icg_gen_optreal("genprism", argc, argv, &an, &p->l[k], err)))
+                if ((st = icg_gen_optreal("genprism", opt, argc, argv, &an, &p->l[k], err)))
                     return st;
             if (p->l[2] < -FTINY)
                 p->ldir = -1;
@@ -306,7 +307,7 @@ static icg_status build(prism *p, int argc, const char *const *argv, const char 
             p->llen = sqrt(p->l[0] * p->l[0] + p->l[1] * p->l[1] + p->l[2] * p->l[2]);
             break;
         case 'r':
-            if ((st = icg_gen_optreal("genprism", argc, argv, &an, &radius, err)))
+            if ((st = icg_gen_optreal("genprism", opt, argc, argv, &an, &radius, err)))
                 return st;
             break;
         case 'e':
@@ -316,7 +317,7 @@ static icg_status build(prism *p, int argc, const char *const *argv, const char 
             p->complete = !p->complete;
             break;
         default:
-            return usage("unknown option", argv[an], err);
+            return usage("unknown option", opt, err);
         }
     }
     bool round = radius > FTINY;

@@ -161,7 +161,7 @@ static icg_status parse(sky *s, int argc, const char *const *argv, icg_error *er
         case 'y': {
             const char *w = NULL;
             long y;
-            if ((st = icg_gen_optarg("gensky", argc, argv, &i, &w, err)) ||
+            if ((st = icg_gen_optarg("gensky", o, argc, argv, &i, &w, err)) ||
                 (st = icg_gen_int("gensky", "the year (-y)", w, 0, 9999, &y, err)))
                 return st;
             s->year = (int)y;
@@ -170,21 +170,21 @@ static icg_status parse(sky *s, int argc, const char *const *argv, icg_error *er
         case 'r':
         case 'R':
             s->solar_unit = o[1] == 'R' ? -1 : 1;
-            if ((st = icg_gen_optreal("gensky", argc, argv, &i, &s->solar, err)))
+            if ((st = icg_gen_optreal("gensky", o, argc, argv, &i, &s->solar, err)))
                 return st;
             break;
         case 'b':
         case 'B':
             s->zenith_unit = o[1] == 'B' ? -1 : 1;
-            if ((st = icg_gen_optreal("gensky", argc, argv, &i, &s->zenith, err)))
+            if ((st = icg_gen_optreal("gensky", o, argc, argv, &i, &s->zenith, err)))
                 return st;
             break;
         case 't':
-            if ((st = icg_gen_optreal("gensky", argc, argv, &i, &s->turbidity, err)))
+            if ((st = icg_gen_optreal("gensky", o, argc, argv, &i, &s->turbidity, err)))
                 return st;
             break;
         case 'g':
-            if ((st = icg_gen_optreal("gensky", argc, argv, &i, &s->ground_refl, err)))
+            if ((st = icg_gen_optreal("gensky", o, argc, argv, &i, &s->ground_refl, err)))
                 return st;
             break;
         case 'a':
@@ -196,7 +196,7 @@ static icg_status parse(sky *s, int argc, const char *const *argv, icg_error *er
                 i++;
                 break;
             }
-            if ((st = icg_gen_optreal("gensky", argc, argv, &i, &deg, err)))
+            if ((st = icg_gen_optreal("gensky", o, argc, argv, &i, &deg, err)))
                 return st;
             if (fabs(deg) > 360)
                 return icg_error_set(err, ICG_ERR_INPUT, "gensky: %s takes degrees from -360 to 360, got %s", o,
