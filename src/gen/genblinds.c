@@ -9,6 +9,7 @@
 #include <string.h>
 
 #define MAX_FACETS 180 /* a curve spans at most 180 degrees: 60 facets of 3 */
+#define MAX_POLYGONS 1000000 /* about 200 MB of text: a blind of any sense is far below */
 
 typedef struct {
     double p[4][3];
@@ -105,6 +106,10 @@ icg_status icg_gen_genblinds(int argc, const char *const *argv, const char *dir,
     } else {
         flat(width, depth, angle * (ICG_GEN_PI / 180.0), &f[0]);
     }
+    if (nslats * nsurf > MAX_POLYGONS)
+        return icg_error_set(err, ICG_ERR_INPUT,
+                             "genblinds: %ld slats of %d facets is more than %d polygons; use fewer slats", nslats,
+                             nsurf, MAX_POLYGONS);
     if ((st = icg_gen_print_command(out, argc, argv, err)))
         return st;
     for (long n = 1; n <= nslats; n++)
