@@ -2,6 +2,7 @@
  * output buffer, and the argument readers every generator uses. */
 #include "gen/gen_internal.h"
 
+#include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -160,4 +161,13 @@ icg_status icg_gen_optreal(const char *prog, const char *opt, int argc, const ch
     char what[64];
     snprintf(what, sizeof what, "the value of %.40s", opt);
     return icg_gen_real(prog, what, word, v, err);
+}
+
+icg_status icg_gen_finite(const char *prog, const double *v, int n, icg_error *err)
+{
+    for (int k = 0; k < n; k++)
+        if (!isfinite(v[k]))
+            return icg_error_set(err, ICG_ERR_INPUT,
+                                 "%s: the arguments are too large: a coordinate or value overflows to %g", prog, v[k]);
+    return ICG_OK;
 }

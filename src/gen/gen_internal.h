@@ -34,6 +34,10 @@ icg_status icg_gen_optarg(const char *prog, const char *opt, int argc, const cha
 icg_status icg_gen_optreal(const char *prog, const char *opt, int argc, const char *const *argv, int *i,
                            double *v, icg_error *err);
 
+/* ICG_ERR_INPUT unless all n values are finite: arguments near the double
+ * range can overflow in the arithmetic, and a scene must not get inf or NaN. */
+icg_status icg_gen_finite(const char *prog, const double *v, int n, icg_error *err);
+
 /* The generators; argv[0] is the generator's name.  Each appends to out and
  * may leave partial text on error (icg_gen_run trims it). */
 typedef icg_status (*icg_gen_fn)(int argc, const char *const *argv, const char *dir, icg_gen_text *out,

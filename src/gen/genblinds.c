@@ -116,10 +116,12 @@ icg_status icg_gen_genblinds(int argc, const char *const *argv, const char *dir,
         for (int k = 0; k < nsurf; k++) {
             if ((st = icg_gen_printf(out, err, "\n%s polygon %s.%ld.%d\n0\n0\n12\n", material, name, n, k)))
                 return st;
-            for (int i = 0; i < 4; i++)
-                if ((st = icg_gen_printf(out, err, "\t%18.12g\t%18.12g\t%18.12g\n", f[k].p[i][0], f[k].p[i][1],
-                                         f[k].p[i][2] + height * (n - .5) / nslats)))
+            for (int i = 0; i < 4; i++) {
+                const double q[3] = {f[k].p[i][0], f[k].p[i][1], f[k].p[i][2] + height * (n - .5) / nslats};
+                if ((st = icg_gen_finite("genblinds", q, 3, err)) ||
+                    (st = icg_gen_printf(out, err, "\t%18.12g\t%18.12g\t%18.12g\n", q[0], q[1], q[2])))
                     return st;
+            }
         }
     return ICG_OK;
 }

@@ -26,7 +26,8 @@ static icg_status vertex(const icg_gen_box *b, int v, icg_gen_text *out, icg_err
 {
     double p[3];
     icg_gen_box_corner(b, v, p);
-    return icg_gen_printf(out, err, "\t%18.12g\t%18.12g\t%18.12g\n", p[0], p[1], p[2]);
+    icg_status st = icg_gen_finite("genbox", p, 3, err);
+    return st ? st : icg_gen_printf(out, err, "\t%18.12g\t%18.12g\t%18.12g\n", p[0], p[1], p[2]);
 }
 
 /* A polygon through the corners codes[0..n-1], named by their letters. */

@@ -207,7 +207,9 @@ icg_status icg_gen_box_mesh(const icg_gen_box *b, icg_gen_text *out, icg_error *
         const mesh_face *f = &m.f[k];
         if (0.5 * area(f) <= 1e-12)
             continue;
-        st = icg_gen_printf(out, err, "\n%s polygon %s.%d\n0\n0\n%d\n", b->material, b->name, ++count, 3 * f->nv);
+        st = icg_gen_finite("genbox", &f->p[0][0], 3 * f->nv, err);
+        if (!st)
+            st = icg_gen_printf(out, err, "\n%s polygon %s.%d\n0\n0\n%d\n", b->material, b->name, ++count, 3 * f->nv);
         for (int j = 0; j < f->nv && !st; j++)
             st = icg_gen_printf(out, err, "\t%18.12g %18.12g %18.12g\n", f->p[j][0], f->p[j][1], f->p[j][2]);
     }

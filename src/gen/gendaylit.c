@@ -487,7 +487,13 @@ static icg_status compute(icg_gen_daylit *d, double *diffnorm, double *solarrad,
 static icg_status print_sky(icg_gen_daylit *d, double diffnorm, double solarrad, double groundbr, icg_error *err)
 {
     const double *dir = d->sundir, *c = d->perez;
-    icg_status st = icg_gen_printf(
+    const double values[3] = {diffnorm, solarrad, groundbr};
+    icg_status st = icg_gen_finite("gendaylit", values, 3, err);
+    if (!st)
+        st = icg_gen_finite("gendaylit", c, 5, err);
+    if (st)
+        return st;
+    st = icg_gen_printf(
         d->out, err,
         "# Local solar time: %.2f\n# Solar altitude and azimuth: %.1f %.1f\n"
         "# epsilon, delta, atmospheric precipitable water content : %.4f %.4f %.4f \n",

@@ -91,6 +91,10 @@ static icg_status read_points(prism *p, const char *file, const char *dir, icg_e
 
 static icg_status pt(icg_gen_text *out, icg_error *err, double x, double y, double z)
 {
+    const double v[3] = {x, y, z};
+    icg_status st = icg_gen_finite("genprism", v, 3, err);
+    if (st)
+        return st;
     return icg_gen_printf(out, err, "\t%18.12g\t%18.12g\t%18.12g\n", x, y, z);
 }
 
@@ -221,7 +225,7 @@ static icg_status ends(const prism *p, bool round, icg_gen_text *out, icg_error 
             } else {
                 memcpy(c1, cl, sizeof c1);
             }
-            if (p->ldir * p->a[i] > 0.)
+            if (p->ldir * p->a[i] > 0. && !(st = icg_gen_finite("genprism", c1, 3, err)))
                 st = icg_gen_printf(out, err, "\n%s sphere %s.%sc%d\n0\n0\n4 %18.12g %18.12g %18.12g %18.12g\n",
                                     p->mat, p->name, tag, i + 1, c1[0], c1[1], c1[2], p->ldir * cr);
             if (!st)

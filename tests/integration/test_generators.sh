@@ -128,6 +128,8 @@ genprism: coordinate 2 must be a finite number|genprism m n 3 0 x 1 0 0 1
 genblinds: needs|genblinds m n .1 1 2 5
 genblinds: the ninth argument must be -r or +r|genblinds m n .1 1 2 5 30 -x 2
 genblinds: a slat of depth 0.5 cannot bend|genblinds m n .5 1 2 5 30 -r .1
+genblinds: the arguments are too large|genblinds m n 90 -1e-9 1e308 14 1
+genprism: the arguments are too large|genprism m n 3 1e308 0 1 0 0 1 -l 1e308 0 1
 genblinds: nslats must be a whole number|genblinds m n .1 1 2 many 30
 gensky: bad month|gensky 13 1 12
 gensky: bad day|gensky 3 0 12

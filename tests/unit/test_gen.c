@@ -178,8 +178,14 @@ static void an_error_leaves_the_buffer_as_it_was(void **state)
     size_t len = out.len;
     char *before = strdup(out.text);
     icg_error err;
-    /* a failing run after text is already in the buffer: that text stays, nothing is added */
+    /* refused before printing: the earlier text stays, nothing is added */
     assert_int_equal(run_in("genprism m p 3 0 0 1 0 0 1 -r .1 -l 0 0 .05", NULL, &out, &err), ICG_ERR_INPUT);
+    assert_int_equal(out.len, len);
+    assert_string_equal(out.text, before);
+    /* refused halfway through its output (the heights overflow only from the
+     * second slat on): the half-made blind is taken out again */
+    assert_int_equal(run_in("genblinds m b .1 1 1e308 3 0", NULL, &out, &err), ICG_ERR_INPUT);
+    assert_non_null(strstr(err.message, "too large"));
     assert_int_equal(out.len, len);
     assert_string_equal(out.text, before);
     free(before);
