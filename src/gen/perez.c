@@ -125,9 +125,14 @@ double icg_gen_perez_direct_from_clearness(icg_gen_daylit *d)
     return v * ((d->epsilon - 1) * (1 + zenith_term(d)));
 }
 
-/* The category 1..8 epsilon falls in, bounds from `lowest`; -1 when none. */
+/* The category (0..7) epsilon falls in, the last one ending at top_last; -1
+ * when none.  A NaN epsilon (zero irradiance with the sun down) counts as the
+ * clearest category, as it does in Radiance 6.0's gendaylit; the efficacy
+ * then only multiplies zero. */
 static int category(double epsilon, double top_last)
 {
+    if (isnan(epsilon))
+        return 7;
     int c = -1;
     double lo = 1;
     for (int i = 0; i < 8; i++) {

@@ -100,6 +100,8 @@ gendaylit -ang 10 -80 -W 300 200 -CIE -C
 gendaylit -ang 60 100 -P 8 0.2 -C -l 1 2 3 4 5 6 7
 gendaylit -ang 60 100 -P 1 0.01 -w
 gendaylit -ang -5 10 -W 0 0 -O 1
+gendaylit -ang -3.5 -138 -E 921.3
+gendaylit -ang -3 20 -L 0 0 -O 2
 gendaylit -ang 30 10 -P 20 0.9
 gendaylit -ang 30 10 -L 140000 3000
 gendaylit -ang 50 0 -G 500 100 -t 3 -b 20 -R 5
