@@ -46,6 +46,14 @@ typedef struct {
 icg_status icg_cal_create(icg_cal **cal, icg_error *err);
 void icg_cal_free(icg_cal *cal);
 
+/* The context later definitions and expressions are read in (Radiance's
+ * calcontext): Radiance reads each pattern's .cal file in the context of
+ * its name, so `red` of one file and of another stay apart. A definition
+ * `x = ...` made in context "sky" defines x`sky; a name used there is
+ * found as x`sky, else as the global x. "" is the global context (the
+ * ray's names and rayinit.cal live there). */
+icg_status icg_cal_set_context(icg_cal *cal, const char *name, icg_error *err);
+
 /* Definitions from text; `origin` names it in messages ("scene.rad:12"). */
 icg_status icg_cal_load_string(icg_cal *cal, const char *text, const char *origin, icg_error *err);
 

@@ -46,6 +46,8 @@ typedef struct {
     int32_t a, b;  /* kids, symbol, parameter or definition (see the ops) */
     int32_t argc;  /* calls: argument count; their nodes are args[b .. b+argc) */
     int32_t origin, line; /* where it was written, for messages */
+    int32_t context;      /* names: the context it was written in (an origins entry, "`file"), -1 global */
+    bool local_only;      /* names written `name: only the context's own */
     double num;
 } icg_cal_node;
 
@@ -90,6 +92,7 @@ struct icg_cal {
     char *warnings[ICG_CAL_MAX_WARNINGS];
     int32_t nwarnings;
     bool ray_names, final;
+    int32_t context;   /* the current context (Radiance's calcontext): an origins entry "`file", -1 global */
 };
 
 struct icg_cal_state {
@@ -143,6 +146,10 @@ double icg_cal_fnoise3(const double x[3]);
 /* Name space (names.c). */
 int32_t icg_cal_intern(icg_cal *cal, const char *name, size_t len); /* -1 when out of memory */
 int32_t icg_cal_find(const icg_cal *cal, const char *name);
+/* The name a definition of `raw` in the current context makes (Radiance's
+ * qualname at level 0): raw + context, a leading mark meaning the same, a
+ * trailing mark the global name. False if it does not fit. */
+bool icg_cal_qualify(const icg_cal *cal, const char *raw, char *out, size_t size);
 int32_t icg_cal_origin(icg_cal *cal, const char *origin); /* -1 when out of memory */
 int32_t icg_cal_new_node(icg_cal *cal);                   /* -1 when out of memory */
 void icg_cal_warn(icg_cal *cal, const char *fmt, ...) __attribute__((format(printf, 2, 3)));

@@ -1,4 +1,5 @@
 /* names: the name space of src/cal: symbols, origins, loading text and files (RAYPATH), the ray's names. */
+#include <ctype.h>
 #include <errno.h>
 #include <limits.h>
 #include <stdarg.h>
@@ -40,8 +41,49 @@ icg_status icg_cal_create(icg_cal **out, icg_error *err)
         }
         cal->syms[s].builtin = b;
     }
+    cal->context = -1;
     *out = cal;
     return ICG_OK;
+}
+
+icg_status icg_cal_set_context(icg_cal *cal, const char *name, icg_error *err)
+{
+    /* a mark, then the name with what cannot be in a name made '_' */
+    char ctx[256];
+    size_t n = 0;
+    while (*name == '`')
+        name++;
+    if (*name)
+        ctx[n++] = '`';
+    for (; *name && n + 1 < sizeof ctx; name++)
+        ctx[n++] = isalnum((unsigned char)*name) || *name == '_' || *name == '.' ? *name : '_';
+    ctx[n] = '\0';
+    if (!n) {
+        cal->context = -1;
+        return ICG_OK;
+    }
+    int32_t i = icg_cal_origin(cal, ctx);
+    if (i < 0)
+        return icg_error_set(err, ICG_ERR_NOMEM, "cal: out of memory");
+    cal->context = i;
+    return ICG_OK;
+}
+
+bool icg_cal_qualify(const icg_cal *cal, const char *raw, char *out, size_t size)
+{
+    bool local = raw[0] == '`';
+    while (*raw == '`')
+        raw++;
+    size_t len = strlen(raw);
+    bool global = !local && len > 0 && raw[len - 1] == '`';
+    while (len > 0 && raw[len - 1] == '`')
+        len--;
+    const char *ctx = global || cal->context < 0 ? "" : cal->origins[cal->context];
+    if (len + strlen(ctx) + 1 > size)
+        return false;
+    memcpy(out, raw, len);
+    strcpy(out + len, ctx);
+    return true;
 }
 
 void icg_cal_free(icg_cal *cal)

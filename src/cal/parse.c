@@ -143,8 +143,8 @@ static bool read_name(parser *p, char *buf, size_t size)
     return ok;
 }
 
-/* With one global context, a leading mark (explicitly local) and trailing
- * marks (explicitly global) name the same thing as the bare name. */
+/* The bare name, without a leading mark (explicitly local) or trailing
+ * marks (explicitly global): the resolver adds the context. */
 static const char *plain_name(const char *name, size_t *len)
 {
     while (*name == '`')
@@ -356,6 +356,11 @@ static int32_t expr_primary(parser *p, int *h)
             return -1;
         p->cal->nodes[n].a = param >= 0 ? param : sym;
         p->cal->nodes[n].line = line;
+        /* a name is found in the context it was written in first (the resolver walks out to the
+           global name), unless it was written name` (global) */
+        size_t rawlen = strlen(raw);
+        p->cal->nodes[n].context = raw[rawlen - 1] == '`' && raw[0] != '`' ? -1 : p->cal->context;
+        p->cal->nodes[n].local_only = raw[0] == '`' && p->cal->context >= 0;
         if (!call)
             return n;
         if (++p->nest > ICG_CAL_MAX_NEST) {
@@ -555,7 +560,7 @@ static void statement(parser *p)
     if (!read_name(p, raw, sizeof raw))
         return;
     size_t len;
-    const char *name = plain_name(raw, &len);
+    (void)plain_name(raw, &len);
     if (!len) {
         fail(p, ICG_ERR_INPUT, "a name cannot be only context marks (`)");
         return;
@@ -605,7 +610,12 @@ static void statement(parser *p)
     p->in_function = false;
     if (body < 0)
         return;
-    int32_t sym = icg_cal_intern(p->cal, name, len);
+    char qualified[768];
+    if (!icg_cal_qualify(p->cal, raw, qualified, sizeof qualified)) {
+        fail(p, ICG_ERR_INPUT, "name '%.40s...' with its context is too long", raw);
+        return;
+    }
+    int32_t sym = icg_cal_intern(p->cal, qualified, strlen(qualified));
     if (sym < 0) {
         fail(p, ICG_ERR_NOMEM, "out of memory");
         return;

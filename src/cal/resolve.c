@@ -77,12 +77,42 @@ static void fail(resolver *r, const char *fmt, ...)
 
 /* `as_arg`: the node is a whole argument of a call (or a whole host
  * expression), where a bare function name passes the function itself. */
+/* The symbol a name written in a context stands for: name`a`b, then
+ * name`b, then the global name, the first that is defined (Radiance's
+ * varlookup over qualname's levels). */
+static void find_in_context(icg_cal *cal, icg_cal_node *n)
+{
+    if (n->context < 0)
+        return;
+    const char *base = cal->syms[n->a].name, *ctx = cal->origins[n->context];
+    char name[1024];
+    for (const char *level = ctx; level; level = strchr(level + 1, '`')) {
+        size_t nb = strlen(base), nl = strlen(level);
+        if (nb + nl + 1 > sizeof name)
+            return;
+        memcpy(name, base, nb);
+        memcpy(name + nb, level, nl + 1);
+        int32_t sym = icg_cal_find(cal, name);
+        if (sym >= 0 && (cal->syms[sym].def >= 0 || cal->syms[sym].builtin >= 0)) {
+            n->a = sym;
+            return;
+        }
+        if (n->local_only) { /* `name: its own context or nothing */
+            if (sym >= 0)
+                n->a = sym;
+            return;
+        }
+    }
+}
+
 static void resolve_node(resolver *r, int32_t ni, bool as_arg)
 {
     icg_cal *cal = r->cal;
     if (r->status)
         return;
     icg_cal_node *n = &cal->nodes[ni];
+    if (n->op == ICG_CAL_NAME || n->op == ICG_CAL_CALL)
+        find_in_context(cal, n);
     char at[600], def_at[600];
     switch (n->op) {
     case ICG_CAL_NAME: {

@@ -42,6 +42,7 @@ typedef struct {
     float spec;           /* rspec x Ward lobe x share (behind: the transmitted lobe's weight) */
     bool back;            /* behind a surface that transmits: lights it through it */
     float tr[3];          /* transmittance found by its shadow ray */
+    float tint[3];        /* the light's pattern there, seen from the point (1 without one) */
     unsigned char state;  /* 0 not looked at, 1 geometry known, 2 traced */
 } piece;
 
@@ -281,13 +282,26 @@ static void jitter(const icg_integrator *in, icg_path *path, const icg_direct_qu
 /* A point of piece (iu, iv) of src cut ku x kv, seen from the point, its
  * direction in the world; *spot the spotlight's factor, false outside the
  * cone. */
-static bool sample_piece(const icg_integrator *in, const source *src, int ku, int kv, int iu, int iv, float ju,
-                         float jv, icg_light_sample *ls, float *spot)
+static bool sample_piece(const icg_integrator *in, icg_path *path, const source *src, int ku, int kv, int iu, int iv,
+                         float ju, float jv, icg_light_sample *ls, float *spot, float tint[3])
 {
     *spot = 1;
     if (!icg_light_sample_piece(in->scene, src->light, src->from, ku, kv, iu, iv, ju, jv, ls) ||
         !(ls->solid_angle > 0))
         return false;
+    if (tint) {
+        tint[0] = tint[1] = tint[2] = 1;
+        if (src->emitter->pattern >= 0) { /* a distribution: as a ray from the point would find it */
+            icg_pattern_ray pr = {.dist = isinf(ls->distance) ? 1e10f : ls->distance};
+            memcpy(pr.pos, ls->pos, sizeof pr.pos);
+            memcpy(pr.dir, ls->dir, sizeof pr.dir);
+            memcpy(pr.normal, ls->normal, sizeof pr.normal);
+            float pert[3] = {0, 0, 0};
+            icg_scene_pattern_apply(in->scene, src->emitter->pattern, &pr, path->cal, tint, pert);
+            if (!(tint[0] > 0 || tint[1] > 0 || tint[2] > 0))
+                return false;
+        }
+    }
     if (src->emitter->spot) { /* Radiance's spotout() and its focus: as if the light stood farther back */
         const icg_material *m = src->emitter;
         if (-dot3(ls->dir, m->spot_aim) < m->spot_cos)
@@ -336,8 +350,9 @@ static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_d
     icg_light_sample ls;
     pc->state = 1;
     pc->share = pc->spec = 0;
+    pc->tint[0] = pc->tint[1] = pc->tint[2] = 1;
     float spot;
-    if (!sample_piece(in, src, src->ku, src->kv, iu, iv, ju, jv, &ls, &spot))
+    if (!sample_piece(in, path, src, src->ku, src->kv, iu, iv, ju, jv, &ls, &spot, pc->tint))
         return;
     float cos_i = dot3(ls.dir, sf->ns), cos_g = dot3(ls.dir, sf->ng);
     pc->back = cos_i < 0 && cos_g < 0 && sf->below;
@@ -432,7 +447,7 @@ static bool corners_agree(const icg_integrator *in, icg_path *path, const source
     for (int c = 0; c < 4; c++) {
         icg_light_sample ls; /* at a corner of the light uncut */
         float spot;
-        if (!sample_piece(in, src, 1, 1, 0, 0, at[c][0], at[c][1], &ls, &spot) || dot3(ls.dir, sf->ns) <= 0 ||
+        if (!sample_piece(in, path, src, 1, 1, 0, 0, at[c][0], at[c][1], &ls, &spot, NULL) || dot3(ls.dir, sf->ns) <= 0 ||
             dot3(ls.dir, sf->ng) <= 0)
             continue;
         float dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - in->offset, tr[3];
@@ -500,7 +515,7 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
         const float *diffuse = pc->back ? sf->tdiffuse : sf->diffuse;
         const float *spec = pc->back ? sf->tspec_color : sf->spec_color;
         for (int k = 0; k < 3; k++)
-            out[k] += radiance[k] * pc->tr[k] * (diffuse[k] / PI_F * pc->share + spec[k] * pc->spec);
+            out[k] += radiance[k] * pc->tint[k] * pc->tr[k] * (diffuse[k] / PI_F * pc->share + spec[k] * pc->spec);
         return;
     }
     for (int i = 0; i < n; i++)
@@ -545,8 +560,8 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
         if (!pc->back)
             share += pc->share;
         for (int k = 0; k < 3; k++) {
-            seen[pc->back][k] += (double)pc->share * tr[k];
-            spec[pc->back][k] += (double)pc->spec * tr[k];
+            seen[pc->back][k] += (double)pc->share * tr[k] * pc->tint[k];
+            spec[pc->back][k] += (double)pc->spec * tr[k] * pc->tint[k];
         }
     }
     for (int k = 0; k < 3; k++) {
@@ -571,7 +586,7 @@ static double probe(const icg_integrator *in, const source *src, const icg_surfa
         for (int i = 0; i < side * side; i++) {
             icg_light_sample ls;
             float spot;
-            if (!sample_piece(in, src, side, side, i % side, i / side, 0.5f, 0.5f, &ls, &spot))
+            if (!sample_piece(in, NULL, src, side, side, i % side, i / side, 0.5f, 0.5f, &ls, &spot, NULL))
                 continue;
             float cos_i = dot3(ls.dir, sf->ns);
             if (cos_i < 0 && sf->below)
@@ -627,6 +642,7 @@ static bool source_setup(const icg_integrator *in, const icg_direct_query *q, in
      * by piece as Radiance tests each sample's distance: source.c, SPROX) or
      * a spotlight's cone cutting through it */
     src->exact = q->fine && !sf->fresnel_diffuse && !sf->below && src->emitter->type != ICG_MAT_GLOW && !src->emitter->spot &&
+                 src->emitter->pattern < 0 && /* nor a distribution over it */
                  icg_light_projected_solid_angle(in->scene, light, src->from, ns, &src->psa);
     if (!ranked)
         return !src->exact || src->psa > 0 || sf->glossy;

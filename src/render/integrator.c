@@ -427,6 +427,34 @@ static bool emitter_seen(const icg_material *m, const float dir[3], const icg_hi
     return hit->light < 0;
 }
 
+/* The material as its patterns make it at this hit (Radiance's raytexture
+ * and pcol): its colour and emission scaled, the normal tilted by textures
+ * (before the surface is turned to face the ray, as Radiance does). */
+static const icg_material *apply_patterns(const icg_integrator *in, icg_path *path, const icg_material *m,
+                                          const float dir[3], const icg_hit *hit, icg_material *patterned,
+                                          float normal[3])
+{
+    icg_pattern_ray pr = {.dist = hit->t};
+    memcpy(pr.pos, hit->pos, sizeof pr.pos);
+    memcpy(pr.dir, dir, sizeof pr.dir);
+    memcpy(pr.normal, hit->shading_normal, sizeof pr.normal);
+    float tint[3] = {1, 1, 1}, pert[3] = {0, 0, 0};
+    icg_scene_pattern_apply(in->scene, m->pattern, &pr, path->cal, tint, pert);
+    *patterned = *m;
+    for (int k = 0; k < 3; k++) {
+        patterned->color[k] *= tint[k];
+        patterned->emission[k] *= tint[k];
+    }
+    if (pert[0] != 0 || pert[1] != 0 || pert[2] != 0) {
+        float n[3] = {normal[0] + pert[0], normal[1] + pert[1], normal[2] + pert[2]};
+        float len = sqrtf(dot3(n, n));
+        if (len > 1e-6f)
+            for (int k = 0; k < 3; k++)
+                normal[k] = n[k] / len;
+    }
+    return patterned;
+}
+
 static void shade(const icg_integrator *in, icg_path *path, const float dir[3], const icg_hit *hit,
                   const ray_state *st, float out[3])
 {
@@ -448,6 +476,11 @@ static void shade(const icg_integrator *in, icg_path *path, const float dir[3], 
         }
         m = &in->materials[m->alternate];
     }
+    icg_material patterned;
+    float normal[3]; /* the shading normal as defined, perturbed by textures */
+    memcpy(normal, hit->shading_normal, sizeof normal);
+    if (m->pattern >= 0)
+        m = apply_patterns(in, path, m, dir, hit, &patterned, normal);
     if (emitter_seen(m, dir, hit, st))
         memcpy(out, m->emission, 3 * sizeof(float));
     if (m->type == ICG_MAT_LIGHT || m->type == ICG_MAT_GLOW)
@@ -456,7 +489,7 @@ static void shade(const icg_integrator *in, icg_path *path, const float dir[3], 
     float ng[3], ns[3];
     for (int k = 0; k < 3; k++) {
         ng[k] = sign * hit->geo_normal[k];
-        ns[k] = sign * hit->shading_normal[k];
+        ns[k] = sign * normal[k];
     }
     float above[3];
     offset_point(hit->pos, ng, in->offset, above);
@@ -546,7 +579,7 @@ static void trace(const icg_integrator *in, icg_path *path, const float org[3], 
         return;
     }
     if (!found) {
-        icg_scene_background(in->scene, dir, st->count_emitters, out);
+        icg_scene_background(in->scene, dir, st->count_emitters, path->cal, out);
         icg_extinguish(out, st->ext, INFINITY); /* an endless way through a medium */
         if (distance)
             *distance = INFINITY;
@@ -560,11 +593,11 @@ static void trace(const icg_integrator *in, icg_path *path, const float org[3], 
 
 /* What a camera ray that meets nothing before tmax sees: the background,
  * or black beyond an aft clipping plane. */
-static void camera_miss(const icg_integrator *in, const float dir[3], float tmax, float radiance[3],
+static void camera_miss(const icg_integrator *in, icg_path *path, const float dir[3], float tmax, float radiance[3],
                         icg_first_hit *first)
 {
     if (isinf(tmax))
-        icg_scene_background(in->scene, dir, true, radiance);
+        icg_scene_background(in->scene, dir, true, path->cal, radiance);
     else
         radiance[0] = radiance[1] = radiance[2] = 0;
     if (first)
@@ -577,7 +610,7 @@ void icg_integrator_camera(const icg_integrator *in, icg_path *path, const float
     (void)org;
     path->counts->camera++;
     if (!hit || !(hit->t < tmax)) {
-        camera_miss(in, dir, tmax, radiance, first);
+        camera_miss(in, path, dir, tmax, radiance, first);
         return;
     }
     /* what is random below the camera hit follows from the point it hit */
@@ -586,7 +619,7 @@ void icg_integrator_camera(const icg_integrator *in, icg_path *path, const float
                     .reach = tmax};
     icg_hit seen = *hit;
     if (in->has_antimatter && !settle(in, dir, tmax, &seen, &st)) {
-        camera_miss(in, dir, tmax, radiance, first);
+        camera_miss(in, path, dir, tmax, radiance, first);
         return;
     }
     hit = &seen;

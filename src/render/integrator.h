@@ -86,6 +86,7 @@ typedef struct {
     bool failed;
     uint32_t pattern;    /* which fixed light positions camera-quality points use */
     const icg_clipset *clip; /* what the ray being shaded is blind to: its shadow rays are too */
+    icg_cal_state *cal;  /* the thread's evaluation state of the scene's patterns, or NULL without any */
 } icg_path;
 
 void icg_integrator_init(icg_integrator *in, const icg_scene *scene, const icg_render_options *opt);

@@ -26,6 +26,7 @@ typedef struct {
     icg_ray_counts *counts;   /* one per thread */
     icg_error *errors;        /* one per thread */
     icg_direct_scratch **scratch; /* one per thread */
+    icg_cal_state **cal;          /* one per thread: the patterns' evaluation (NULLs without patterns) */
     icg_level_stats **cache_counts; /* one array of -ab per thread, handed to the cache after each unit */
     atomic_int failed;        /* a thread failed: the others stop */
     const icg_pixel_schedule *schedule; /* pass 1: pixels in this order, or NULL: tiles */
@@ -98,6 +99,7 @@ static int render_pixel(frame_job *job, int px, int py, int thread)
             paths[i].err = &job->errors[thread];
             paths[i].failed = false;
             paths[i].scratch = job->scratch[thread];
+            paths[i].cal = job->cal[thread];
             paths[i].cache_counts = job->cache_counts[thread];
             /* sample s of every pixel uses the same fixed light positions */
             paths[i].pattern = (uint32_t)icg_hash_mix(opt->seed * 0x9e3779b97f4a7c15ULL + (uint64_t)(s0 + j));
@@ -234,6 +236,9 @@ static void free_job(frame_job *job, int threads)
         icg_direct_scratch_free(job->scratch[t]);
     for (int t = 0; job->cache_counts && t < threads; t++)
         free(job->cache_counts[t]);
+    for (int t = 0; job->cal && t < threads; t++)
+        icg_cal_state_free(job->cal[t]);
+    free(job->cal);
     free(job->cache_counts);
     free(job->scratch);
     free(job->counts);
@@ -309,15 +314,18 @@ icg_status icg_render_scheduled(const icg_scene *scene, const icg_view *view, in
         memset(job.counts, 0, (size_t)threads * sizeof *job.counts);
     job.errors = calloc((size_t)threads, sizeof *job.errors);
     job.scratch = calloc((size_t)threads, sizeof *job.scratch);
+    job.cal = calloc((size_t)threads, sizeof *job.cal);
     job.cache_counts = calloc((size_t)threads, sizeof *job.cache_counts);
     atomic_store(&job.failed, 0);
     pthread_t *tids = calloc((size_t)threads, sizeof *tids);
     worker_arg *args = calloc((size_t)threads, sizeof *args);
-    st = !job.counts || !job.errors || !job.scratch || !job.cache_counts || !tids || !args
+    st = !job.counts || !job.errors || !job.scratch || !job.cal || !job.cache_counts || !tids || !args
              ? icg_error_set(err, ICG_ERR_NOMEM, "out of memory")
              : ICG_OK;
     for (int t = 0; t < threads && !st; t++) {
         st = icg_direct_scratch_create(&job.scratch[t], in.light_count + in.virtual_count, err);
+        if (!st)
+            st = icg_scene_cal_state_create(scene, &job.cal[t], err);
         /* a cache line of its own for each thread's counters */
         size_t bytes = ((size_t)(opt->ambient_bounces + 1) * sizeof(icg_level_stats) + 63) / 64 * 64;
         if (!st && !(job.cache_counts[t] = aligned_alloc(64, bytes)))

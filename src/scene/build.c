@@ -31,9 +31,9 @@ static icg_status embree_error(RTCDevice dev, const char *what, icg_error *err)
 
 icg_status icg_scene_build(icg_scene *s, icg_error *err)
 {
-    if (s->pattern_count > 0) /* read and checked, but not yet evaluated: refuse rather than render it wrong */
-        return icg_error_set(err, ICG_ERR_INPUT, "%s: %s %s: patterns and textures are read but not rendered yet",
-                             s->patterns[0].origin, "pattern", s->patterns[0].name);
+    icg_status pst = icg_scene_compile_patterns(s, err);
+    if (pst)
+        return pst;
     for (int k = 0; k < 3; k++) {
         s->lo[k] = INFINITY;
         s->hi[k] = -INFINITY;

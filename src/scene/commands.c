@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "base/path.h"
+#include "gen/gen.h"
 #include "scene_internal.h"
 
 #define MAX_COMMAND_OUTPUT ((size_t)1 << 30) /* what a program may print: a scene, not a disk */
@@ -193,49 +194,21 @@ static icg_status run_xform(const pipeline *p, int k, const icg_xform *xf, icg_e
     return status;
 }
 
-static icg_status run_genbox(const pipeline *p, const icg_command_stage *st, const icg_xform *xf, icg_error *err)
+/* One of Radiance's generators, built in (src/gen/): its text is read as
+ * the program's output would be. */
+static icg_status run_generator(const pipeline *p, const icg_command_stage *st, const icg_xform *xf, icg_error *err)
 {
-    char *const *words = st->words;
-    int n = st->word_count;
-    const char *file = p->file;
-    int line = p->line;
-    if (n < 6)
-        return icg_error_set(err, ICG_ERR_INPUT, "%s:%d: !genbox needs: material name xsize ysize zsize [-i]",
-                             file, line);
-    double size[3];
-    for (int k = 0; k < 3; k++) {
-        char *end;
-        size[k] = strtod(words[3 + k], &end);
-        if (*end || end == words[3 + k] || !(size[k] > 0) || size[k] > 1e30)
-            return icg_error_set(err, ICG_ERR_INPUT, "%s:%d: !genbox: size '%s' is not a positive number",
-                                 file, line, words[3 + k]);
+    icg_gen_text text = {0};
+    icg_status status = icg_gen_run(st->word_count, (const char *const *)st->words, p->dir, &text, err);
+    if (status) {
+        icg_gen_text_free(&text);
+        return icg_error_prefix(err, "%s:%d: ", p->file, p->line);
     }
-    bool inward = false;
-    for (int i = 6; i < n; i++) {
-        if (!strcmp(words[i], "-i"))
-            inward = true;
-        else
-            return icg_error_set(err, ICG_ERR_INPUT, "%s:%d: !genbox: option '%s' is not supported (only -i)",
-                                 file, line, words[i]);
-    }
-    /* corner index bits: 1 = x, 2 = y, 4 = z; each face listed counter-clockwise
-     * seen from outside, so the right-hand normal points out */
-    static const int faces[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
-                                    {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
-    for (int f = 0; f < 6; f++) {
-        double r[12];
-        for (int v = 0; v < 4; v++) {
-            int c = faces[f][inward ? 3 - v : v];
-            r[3 * v + 0] = c & 1 ? size[0] : 0;
-            r[3 * v + 1] = c & 2 ? size[1] : 0;
-            r[3 * v + 2] = c & 4 ? size[2] : 0;
-        }
-        icg_status st2 = icg_primitive_add(p->s, words[1], "polygon", words[2], 0, NULL, 0, 12, r, file, line,
-                                           p->dir, xf, err);
-        if (st2)
-            return st2;
-    }
-    return ICG_OK;
+    char origin[ICG_SCENE_PATH_MAX + 64];
+    snprintf(origin, sizeof origin, "%s:%d: output of %s", p->file, p->line, st->words[0]);
+    status = icg_parse_buffer(p->s, text.text ? text.text : "", text.len, origin, p->dir, xf, p->depth + 1, err);
+    icg_gen_text_free(&text);
+    return status;
 }
 
 /* A program that is not built in, when the scene allows it: run without a
@@ -263,12 +236,13 @@ static icg_status run_stage(const pipeline *p, int k, const icg_xform *xf, icg_e
     if (k > 0)
         return icg_error_set(err, ICG_ERR_INPUT, "%s:%d: '%s' after a '|': icgrid's pipelines are a source "
                              "followed by xform stages", p->file, p->line, name);
-    if (!strcmp(name, "genbox"))
-        return run_genbox(p, st, xf, err);
+    if (icg_gen_known(name))
+        return run_generator(p, st, xf, err);
     if (p->s->allow_commands)
         return run_program(p, st, xf, err);
     return icg_error_set(err, ICG_ERR_INPUT,
-                         "%s:%d: inline command '!%s' is not built into icgrid (built in: xform, genbox); "
+                         "%s:%d: inline command '!%s' is not built into icgrid (built in: xform, genbox, genprism, "
+                         "genblinds, gensky, gendaylit); "
                          "icgrid never runs a shell, and runs other programs only with --allow-commands",
                          p->file, p->line, name);
 }

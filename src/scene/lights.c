@@ -143,6 +143,10 @@ bool icg_light_sample_piece(const icg_scene *s, int light, const float pos[3], i
         cone_direction(d->dir, d->cos_half_angle, u, v, ls->dir);
         ls->distance = INFINITY;
         ls->solid_angle = d->solid_angle;
+        for (int k = 0; k < 3; k++) {
+            ls->pos[k] = pos[k] + 1e10f * ls->dir[k]; /* far away, for patterns that ask where */
+            ls->normal[k] = -ls->dir[k];
+        }
         return true;
     }
     if (l->kind == ICG_LIGHT_TRIANGLE || l->kind == ICG_LIGHT_PARALLELOGRAM) {
@@ -150,6 +154,7 @@ bool icg_light_sample_piece(const icg_scene *s, int light, const float pos[3], i
             u = 1 - u, v = 1 - v;
         for (int k = 0; k < 3; k++)
             ls->pos[k] = l->corner[k] + u * l->side_u[k] + v * l->side_v[k];
+        memcpy(ls->normal, l->normal, sizeof ls->normal);
         return towards_area_point(pos, l->normal, l->area, ls);
     }
     const icg_quadric *q = &s->quadrics[l->index];
@@ -162,17 +167,21 @@ bool icg_light_sample_piece(const icg_scene *s, int light, const float pos[3], i
         float along = dist * (ls->dir[0] * axis[0] + ls->dir[1] * axis[1] + ls->dir[2] * axis[2]);
         float half = sqrtf(fmaxf(0, q->r0 * q->r0 - (dist * dist - along * along)));
         ls->distance = along - half;
-        for (int k = 0; k < 3; k++)
+        for (int k = 0; k < 3; k++) {
             ls->pos[k] = pos[k] + ls->distance * ls->dir[k];
+            ls->normal[k] = (ls->pos[k] - q->p0[k]) / q->r0 * (q->inward ? -1.0f : 1.0f);
+        }
         ls->solid_angle = 2 * (float)M_PI * (1 - cos_max);
         return ls->distance > 0 && cos_max < 1;
     }
     float normal[3];
     icg_quadric_sample(q, u, v, ls->pos, normal);
+    memcpy(ls->normal, normal, sizeof ls->normal);
     return towards_area_point(pos, normal, l->area, ls);
 }
 
-void icg_scene_background(const icg_scene *s, const float dir[3], bool count_sampled, float radiance[3])
+void icg_scene_background(const icg_scene *s, const float dir[3], bool count_sampled, icg_cal_state *cal,
+                          float radiance[3])
 {
     radiance[0] = radiance[1] = radiance[2] = 0;
     /* where distant sources overlap, the smallest one is seen (as in Radiance) */
@@ -191,4 +200,14 @@ void icg_scene_background(const icg_scene *s, const float dir[3], bool count_sam
     if (!count_sampled && (m->type == ICG_MAT_LIGHT || (m->type == ICG_MAT_GLOW && m->glow_radius < 0)))
         return;
     memcpy(radiance, m->color, 3 * sizeof(float));
+    if (m->pattern >= 0) { /* a sky's distribution: only the direction means anything at infinity */
+        icg_pattern_ray pr = {.dist = 1e10f};
+        for (int k = 0; k < 3; k++) {
+            pr.pos[k] = 1e10f * dir[k];
+            pr.dir[k] = dir[k];
+            pr.normal[k] = -dir[k];
+        }
+        float pert[3] = {0, 0, 0};
+        icg_scene_pattern_apply(s, m->pattern, &pr, cal, radiance, pert);
+    }
 }

@@ -94,8 +94,10 @@ static icg_status pattern_transform(icg_pattern *p, const char *const *words, in
     mat4 inv;
     glm_mat4_inv(total.m, inv);
     for (int i = 0; i < 4; i++)
-        for (int j = 0; j < 4; j++)
-            p->to_pattern[i][j] = inv[i][j]; /* cglm's m[col][row] is the row-vector form's M[i][j] */
+        for (int j = 0; j < 4; j++) { /* cglm's m[col][row] is the row-vector form's M[i][j] */
+            p->to_pattern[i][j] = inv[i][j];
+            p->from_pattern[i][j] = total.m[i][j];
+        }
     p->scale = 1.0 / total.scale;
     return ICG_OK;
 }
@@ -114,6 +116,7 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
     p->type = syn->kind;
     p->modifier = modifier;
     snprintf(p->origin, sizeof p->origin, "%s:%d", file, line);
+    snprintf(p->dir, sizeof p->dir, "%s", dir ? dir : ".");
     icg_status st = copy_word(p->name, sizeof p->name, name, "a pattern's name", err);
     int at = 0;
     if (!st && syn->function)

@@ -208,6 +208,7 @@ void icg_scene_free(icg_scene *s)
             free(s->patterns[i].expr[k]);
         free(s->patterns[i].args);
     }
+    icg_scene_free_patterns(s);
     free(s->patterns);
     free(s->modifiers);
     free(s->vertices);

@@ -8,6 +8,8 @@
 #include <stdint.h>
 
 #include "base/error.h"
+#include "cal/cal.h"
+#include "pattern/pattern.h"
 
 typedef enum {
     ICG_MAT_PLASTIC, /* diffuse colour*(1-spec) plus white Ward specular lobe */
@@ -91,8 +93,10 @@ typedef struct {
     int arg_count;
     double to_pattern[4][4]; /* world -> pattern coordinates, row-vector form (p' = [p 1] M), the inverse of
                                 the enclosing xforms and the pattern's own transform */
+    double from_pattern[4][4]; /* pattern -> world, row-vector form (texfunc's perturbation) */
     double scale;        /* pattern units per world unit (Radiance's S) */
     char origin[4160];   /* "file:line" where it was defined, for messages */
+    char dir[4096];      /* the folder of that file: where its .cal file is looked for first */
 } icg_pattern;
 
 typedef enum {
@@ -244,6 +248,7 @@ typedef struct {
     float dir[3];        /* unit direction from the shading point to the light */
     float distance;      /* to the point (distant: INFINITY) */
     float solid_angle;   /* 1 / pdf: the light's solid angle if it all looked like this point */
+    float normal[3];     /* the light's unit normal there as it was defined (distant: -dir), for patterns */
 } icg_light_sample;
 
 bool icg_light_sample_piece(const icg_scene *scene, int light, const float pos[3], int ku, int kv, int iu, int iv,
@@ -259,9 +264,30 @@ bool icg_light_projected_solid_angle(const icg_scene *scene, int light, const fl
                                      double *psa);
 
 /* Radiance arriving along a ray that escaped to infinity: glow sources, and
- * (when count_sampled) the sampled distant lights. */
-void icg_scene_background(const icg_scene *scene, const float dir[3], bool count_sampled,
+ * (when count_sampled) the sampled distant lights, with their patterns
+ * (cal: the thread's evaluation state). */
+void icg_scene_background(const icg_scene *scene, const float dir[3], bool count_sampled, icg_cal_state *cal,
                           float radiance[3]);
+
+/* What a pattern sees of a ray at a surface (world space): the hit point,
+ * the ray's unit direction, the surface's unit normal as it was defined
+ * (not turned to face the ray: Radiance evaluates patterns before it flips
+ * a surface), and the distance along the ray. */
+typedef struct {
+    float pos[3], dir[3], normal[3];
+    float dist;
+} icg_pattern_ray;
+
+/* Whether the scene has patterns or textures; if so every thread that
+ * shades needs an evaluation state (NULL without patterns). */
+bool icg_scene_has_patterns(const icg_scene *scene);
+icg_status icg_scene_cal_state_create(const icg_scene *scene, icg_cal_state **state, icg_error *err);
+
+/* Multiplies color by the patterns of the chain from `pattern` (a
+ * material's) outwards and adds the textures' perturbations of the normal
+ * (world space) to pert. */
+void icg_scene_pattern_apply(const icg_scene *scene, int pattern, const icg_pattern_ray *ray, icg_cal_state *state,
+                             float color[3], float pert[3]);
 
 /* Raw Embree scene handle (RTCScene) for benchmarks comparing raw throughput. */
 void *icg_scene_embree(const icg_scene *scene);

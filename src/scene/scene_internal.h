@@ -31,9 +31,13 @@ typedef struct {
     int index;               /* into materials or patterns */
 } icg_modifier_name;
 
+typedef struct icg_compiled_pattern icg_compiled_pattern;
+
 struct icg_scene {
     RTCDevice device;
     RTCScene rtc;
+    icg_cal *cal;               /* the function language's name space of every pattern (patterns.c) */
+    icg_compiled_pattern *compiled; /* one per pattern */
 
     icg_material *materials;
     int material_count, material_cap;
@@ -84,6 +88,9 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
                              const char *const *strs, int nreal, const double *reals, const char *file, int line,
                              const char *dir, const icg_xform *xf, icg_error *err);
 bool icg_pattern_type_known(const char *type);
+/* Compiles every pattern once the scene is read (patterns.c), and frees that. */
+icg_status icg_scene_compile_patterns(icg_scene *s, icg_error *err);
+void icg_scene_free_patterns(icg_scene *s);
 icg_status icg_scene_add_vertex(icg_scene *s, const float p[3], const float *normal,
                                 uint32_t *index, icg_error *err);
 icg_status icg_scene_add_triangle(icg_scene *s, uint32_t a, uint32_t b, uint32_t c,

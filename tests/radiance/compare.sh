@@ -25,6 +25,9 @@ main() {
     local name dir base t0 t1 t2
     name=$(basename "$scene" .rad)
     dir=$(cd "$(dirname "$scene")" && pwd)
+    # rpict finds data files, pictures and .cal files from where it runs and
+    # on RAYPATH; icgrid looks next to the scene file first
+    export RAYPATH="$dir:$RAYPATH"
     base=$(basename "$scene")
     local viewopts
     viewopts=$(grep -m1 -- '-v' "$view")

@@ -135,11 +135,11 @@ static void light_polygons_and_sources_become_sampled_lights_glow_skies_do_not(v
     /* off the sun, rays see the sky's glow; towards it, the sun hides the sky
      * and is counted only where light sampling does not count it */
     float up[3] = {0, 0, 1}, off[3] = {0.6f, 0, 0.8f}, rgb[3];
-    icg_scene_background(s, off, false, rgb);
+    icg_scene_background(s, off, false, NULL, rgb);
     assert_float_equal(rgb[0], 1, 0);
-    icg_scene_background(s, up, false, rgb);
+    icg_scene_background(s, up, false, NULL, rgb);
     assert_float_equal(rgb[0], 0, 0);
-    icg_scene_background(s, up, true, rgb);
+    icg_scene_background(s, up, true, NULL, rgb);
     assert_float_equal(rgb[0], 1, 0);
     icg_scene_free(s);
 }

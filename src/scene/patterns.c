@@ -1,0 +1,212 @@
+/* patterns.c: the scene's patterns and textures, compiled once the whole
+ * scene is read (every .cal file in the context of its name, as Radiance's
+ * func.c loads them; the data files; the pictures as grids of their
+ * pixels), then evaluated per hit: the channels Radiance gives a function
+ * (Dx..Dz, Nx..Nz, Px..Pz in the pattern's coordinates, T, Rdot, S, ...)
+ * and the pattern's real arguments. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "image/image.h"
+#include "scene_internal.h"
+
+struct icg_compiled_pattern {
+    icg_cal_expr expr[ICG_PATTERN_MAX_EXPR];
+    icg_cal_expr func;      /* *data: the function of the interpolated value(s); -1 none */
+    icg_data *data[3];      /* brightdata: [0]; colordata and colorpict: r, g, b */
+};
+
+/* A picture as Radiance's getpict makes it a data grid: rows from the
+ * bottom, columns from the left, the shorter side spanning 0..1 and the
+ * longer its aspect, grid points at the pixel centres of the first and
+ * last rows and columns. */
+static icg_status picture_data(const char *path, icg_data *rgb[3], icg_error *err)
+{
+    icg_image img;
+    icg_status st = icg_image_read_rgbe(&img, path, err);
+    if (st)
+        return st;
+    if (img.width < 2 || img.height < 2) {
+        icg_image_free(&img);
+        return icg_error_set(err, ICG_ERR_INPUT, "%s: a picture for colorpict needs at least 2 x 2 pixels", path);
+    }
+    double ysize = 1, xsize = 1;
+    if (img.width <= img.height)
+        ysize = (double)img.height / img.width;
+    else
+        xsize = (double)img.width / img.height;
+    for (int c = 0; c < 3; c++) {
+        icg_data *d = calloc(1, sizeof *d);
+        if (d)
+            d->values = malloc((size_t)img.width * img.height * sizeof *d->values);
+        if (!d || !d->values) {
+            free(d);
+            icg_image_free(&img);
+            return icg_error_set(err, ICG_ERR_NOMEM, "out of memory for the picture %s", path);
+        }
+        d->dims = 2;
+        d->dim[0] = (icg_data_dim){.origin = 0, .size = ysize, .count = img.height};
+        d->dim[1] = (icg_data_dim){.origin = 0, .size = xsize, .count = img.width};
+        d->value_count = (long)img.width * img.height;
+        for (int y = 0; y < img.height; y++) /* icg_image's rows run from the top */
+            for (int x = 0; x < img.width; x++)
+                d->values[(size_t)y * img.width + x] =
+                    img.rgb[3 * ((size_t)(img.height - 1 - y) * img.width + x) + c];
+        rgb[c] = d;
+    }
+    icg_image_free(&img);
+    return ICG_OK;
+}
+
+static icg_status compile_one(icg_scene *s, const icg_pattern *p, icg_compiled_pattern *c, const char *dir,
+                              icg_error *err)
+{
+    c->func = -1;
+    /* Radiance names a file's context after the file, without .cal */
+    char context[sizeof p->calfile] = "";
+    if (p->calfile[0]) {
+        snprintf(context, sizeof context, "%s", p->calfile);
+        size_t n = strlen(context);
+        if (n > 4 && !strcmp(context + n - 4, ".cal"))
+            context[n - 4] = '\0';
+    }
+    icg_status st = icg_cal_set_context(s->cal, context, err);
+    if (!st && p->calfile[0])
+        st = icg_cal_load_file(s->cal, p->calfile, dir, err);
+    for (int k = 0; !st && k < p->expr_count; k++)
+        st = icg_cal_compile(s->cal, p->expr[k], p->origin, &c->expr[k], err);
+    if (!st && p->func[0])
+        st = icg_cal_compile(s->cal, p->func, p->origin, &c->func, err);
+    if (!st && p->type == ICG_PATTERN_COLORPICT)
+        st = picture_data(p->files[0], c->data, err);
+    else
+        for (int k = 0; !st && k < 3 && p->files[k][0]; k++)
+            st = icg_data_load(p->files[k], &c->data[k], err);
+    int dims = c->data[0] ? c->data[0]->dims : 0;
+    if (!st && (p->type == ICG_PATTERN_BRIGHTDATA || p->type == ICG_PATTERN_COLORDATA) && dims != p->expr_count)
+        st = icg_error_set(err, ICG_ERR_INPUT, "%s: its data file has %d dimension%s but %d coordinate%s given",
+                           p->files[0], dims, dims == 1 ? "" : "s", p->expr_count, p->expr_count == 1 ? " is" : "s are");
+    for (int k = 1; !st && p->type == ICG_PATTERN_COLORDATA && k < 3; k++)
+        if (c->data[k]->dims != dims)
+            st = icg_error_set(err, ICG_ERR_INPUT, "%s and %s have different dimensions", p->files[0], p->files[k]);
+    icg_status back = icg_cal_set_context(s->cal, "", err);
+    return st ? st : back;
+}
+
+icg_status icg_scene_compile_patterns(icg_scene *s, icg_error *err)
+{
+    if (s->pattern_count == 0)
+        return ICG_OK;
+    s->compiled = calloc((size_t)s->pattern_count, sizeof *s->compiled);
+    icg_status st = s->compiled ? icg_cal_create(&s->cal, err) : icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
+    if (!st)
+        st = icg_cal_load_ray_names(s->cal, err);
+    for (int i = 0; !st && i < s->pattern_count; i++) {
+        const icg_pattern *p = &s->patterns[i];
+        if ((st = compile_one(s, p, &s->compiled[i], p->dir, err)))
+            st = icg_error_prefix(err, "%s: %s: ", p->origin, p->name);
+    }
+    if (!st && (st = icg_cal_finalize(s->cal, err)))
+        st = icg_error_prefix(err, "the scene's functions: ");
+    return st;
+}
+
+void icg_scene_free_patterns(icg_scene *s)
+{
+    for (int i = 0; s->compiled && i < s->pattern_count; i++)
+        for (int k = 0; k < 3; k++)
+            icg_data_free(s->compiled[i].data[k]);
+    free(s->compiled);
+    icg_cal_free(s->cal);
+}
+
+bool icg_scene_has_patterns(const icg_scene *s) { return s->pattern_count > 0; }
+
+icg_status icg_scene_cal_state_create(const icg_scene *s, icg_cal_state **state, icg_error *err)
+{
+    *state = NULL;
+    return s->cal ? icg_cal_state_create(s->cal, state, err) : ICG_OK;
+}
+
+/* The channels Radiance's chanvalue gives: the ray in the pattern's
+ * coordinates (to_pattern, row-vector form, and its scale). */
+static void set_channels(const icg_pattern *p, const icg_pattern_ray *r, double ch[ICG_CAL_RAY_CHANNELS])
+{
+    const double(*m)[4] = p->to_pattern;
+    double sca = p->scale;
+    for (int j = 0; j < 3; j++) {
+        ch[j] = (r->dir[0] * m[0][j] + r->dir[1] * m[1][j] + r->dir[2] * m[2][j]) / sca;
+        ch[3 + j] = (r->normal[0] * m[0][j] + r->normal[1] * m[1][j] + r->normal[2] * m[2][j]) / sca;
+        ch[6 + j] = r->pos[0] * m[0][j] + r->pos[1] * m[1][j] + r->pos[2] * m[2][j] + m[3][j];
+        ch[12 + j] = m[3][j];
+        ch[15 + j] = m[0][j] / sca;
+        ch[18 + j] = m[1][j] / sca;
+        ch[21 + j] = m[2][j] / sca;
+    }
+    ch[9] = r->dist * sca;
+    double rdot = -(r->dir[0] * r->normal[0] + r->dir[1] * r->normal[1] + r->dir[2] * r->normal[2]);
+    ch[10] = rdot < -1 ? -1 : rdot > 1 ? 1 : rdot;
+    ch[11] = sca;
+    ch[24] = r->dist * sca;
+    ch[25] = ch[26] = 0;
+}
+
+static void apply_one(const icg_scene *s, int i, const icg_pattern_ray *r, icg_cal_state *state, float color[3],
+                      float pert[3])
+{
+    const icg_pattern *p = &s->patterns[i];
+    const icg_compiled_pattern *c = &s->compiled[i];
+    double ch[ICG_CAL_RAY_CHANNELS];
+    set_channels(p, r, ch);
+    icg_cal_env env = {ch, ICG_CAL_RAY_CHANNELS, p->args, p->arg_count};
+    icg_cal_state_new_ray(state);
+    double v[3] = {1, 1, 1}, pt[ICG_DATA_MAX_DIMS];
+    switch (p->type) {
+    case ICG_PATTERN_BRIGHTFUNC:
+        v[0] = v[1] = v[2] = icg_cal_eval(s->cal, c->expr[0], state, &env);
+        break;
+    case ICG_PATTERN_COLORFUNC:
+        for (int k = 0; k < 3; k++)
+            v[k] = icg_cal_eval(s->cal, c->expr[k], state, &env);
+        break;
+    case ICG_PATTERN_BRIGHTDATA:
+    case ICG_PATTERN_COLORDATA:
+        for (int k = 0; k < p->expr_count; k++)
+            pt[k] = icg_cal_eval(s->cal, c->expr[k], state, &env);
+        for (int k = 0; k < 3; k++) {
+            double d = icg_data_value(c->data[p->type == ICG_PATTERN_BRIGHTDATA ? 0 : k], pt);
+            v[k] = icg_cal_call(s->cal, c->func, &d, 1, state, &env);
+        }
+        break;
+    case ICG_PATTERN_COLORPICT:
+        pt[1] = icg_cal_eval(s->cal, c->expr[0], state, &env); /* u runs along the rows */
+        pt[0] = icg_cal_eval(s->cal, c->expr[1], state, &env);
+        for (int k = 0; k < 3; k++) /* rayinit's red, green, blue: what is below zero is zero */
+            v[k] = fmax(0, icg_data_value(c->data[k], pt));
+        break;
+    case ICG_PATTERN_TEXFUNC: {
+        double d[3];
+        for (int k = 0; k < 3; k++)
+            d[k] = icg_cal_eval(s->cal, c->expr[k], state, &env);
+        /* back to the world: by the inverse of to_pattern's rotation, over its scale */
+        for (int k = 0; k < 3; k++)
+            pert[k] += (float)((d[0] * p->from_pattern[0][k] + d[1] * p->from_pattern[1][k] +
+                                d[2] * p->from_pattern[2][k]) * p->scale);
+        return;
+    }
+    }
+    for (int k = 0; k < 3; k++)
+        color[k] *= isfinite(v[k]) ? (float)v[k] : 0.0f;
+}
+
+void icg_scene_pattern_apply(const icg_scene *s, int pattern, const icg_pattern_ray *ray, icg_cal_state *state,
+                             float color[3], float pert[3])
+{
+    if (!state) /* a path that only asks where light can go (the virtual sources' pretest) */
+        return;
+    /* from the material's own modifier outwards, as Radiance's raytexture */
+    for (int i = pattern, guard = 0; i >= 0 && guard < s->pattern_count; i = s->patterns[i].modifier, guard++)
+        apply_one(s, i, ray, state, color, pert);
+}
