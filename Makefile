@@ -16,7 +16,7 @@ CFLAGS   = $(CFLAGS_BASE) $(OPT) $(SAN) $(DEP_CFLAGS) -Isrc -MMD -MP
 LDFLAGS  = $(SAN) -pthread
 VERSION  = 0.1.0
 
-MODULES  = base cal gen pattern scene image icache render eval merge
+MODULES  = base cal gen pattern radfile scene image icache render eval merge
 LIB_SRC  = $(foreach m,$(MODULES),$(wildcard src/$(m)/*.c))
 CLI_SRC  = $(wildcard src/cli/*.c)
 LIB_OBJ  = $(LIB_SRC:%.c=$(BUILD)/%.o)
