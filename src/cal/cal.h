@@ -66,7 +66,8 @@ icg_status icg_cal_load_file(icg_cal *cal, const char *name, const char *dir, ic
 /* The ray's names as Radiance's renderer defines them: Dx Dy Dz = $1..$3,
  * Nx Ny Nz = $4..$6, Px Py Pz = $7..$9, T = $10, Rdot = $11, S = $12,
  * Tx Ty Tz = $13..$15, Ix..Kz = $16..$24, Ts = $25, Lu Lv = $26 $27, and
- * then rayinit.cal (found on RAYPATH). */
+ * then rayinit.cal when RAYPATH has it, else icgrid's library of the same
+ * names (src/cal/library.c). */
 #define ICG_CAL_RAY_CHANNELS 27
 icg_status icg_cal_load_ray_names(icg_cal *cal, icg_error *err);
 

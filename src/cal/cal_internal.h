@@ -154,6 +154,9 @@ int32_t icg_cal_origin(icg_cal *cal, const char *origin); /* -1 when out of memo
 int32_t icg_cal_new_node(icg_cal *cal);                   /* -1 when out of memory */
 void icg_cal_warn(icg_cal *cal, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
+/* The library of names rayinit.cal defines, icgrid's own text (library.c). */
+extern const char icg_cal_library[];
+
 /* Parser (parse.c): statements into definitions, or one expression. */
 icg_status icg_cal_parse_statements(icg_cal *cal, const char *text, const char *origin, icg_error *err);
 icg_status icg_cal_parse_expression(icg_cal *cal, const char *text, const char *origin, int32_t *body,

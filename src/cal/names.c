@@ -365,5 +365,10 @@ icg_status icg_cal_load_ray_names(icg_cal *cal, icg_error *err)
     if (st)
         return st;
     cal->ray_names = true;
-    return icg_cal_load_file(cal, "rayinit.cal", NULL, err);
+    /* Radiance's own library where RAYPATH has it (so a user's edited copy
+     * counts), else icgrid's, which defines the same names */
+    char path[4096];
+    if (find_file("rayinit.cal", NULL, path, sizeof path))
+        return icg_cal_load_file(cal, path, NULL, err);
+    return icg_cal_load_string(cal, icg_cal_library, "(icgrid's function library)", err);
 }

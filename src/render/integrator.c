@@ -456,10 +456,48 @@ static const icg_material *apply_patterns(const icg_integrator *in, icg_path *pa
 }
 
 static void shade(const icg_integrator *in, icg_path *path, const float dir[3], const icg_hit *hit,
+                  const ray_state *st, float out[3]);
+
+/* Radiance's raymixture: the hit shaded as each material, weighed by the
+ * coefficient (a side of weight 0 is not shaded; void lets the ray go on). */
+static void shade_mixture(const icg_integrator *in, icg_path *path, const float dir[3], const icg_hit *hit,
+                          const icg_material *m, const ray_state *st, float out[3])
+{
+    icg_pattern_ray pr = {.dist = hit->t};
+    memcpy(pr.pos, hit->pos, sizeof pr.pos);
+    memcpy(pr.dir, dir, sizeof pr.dir);
+    memcpy(pr.normal, hit->shading_normal, sizeof pr.normal);
+    double coef = icg_scene_mixture_coefficient(in->scene, m, &pr, path->cal);
+    for (int side = 0; side < 2; side++) {
+        float w = (float)(side == 0 ? coef : 1 - coef), part[3] = {0, 0, 0};
+        if (!(w > 1e-6f))
+            continue;
+        ray_state child = *st;
+        child.weight *= w;
+        if (m->mix[side] < 0) { /* void: what lies beyond */
+            float beyond[3];
+            for (int k = 0; k < 3; k++)
+                beyond[k] = hit->pos[k] + in->offset * dir[k];
+            trace(in, path, beyond, dir, &child, part, NULL);
+        } else {
+            icg_hit h = *hit;
+            h.material = m->mix[side];
+            shade(in, path, dir, &h, &child, part);
+        }
+        for (int k = 0; k < 3; k++)
+            out[k] += w * part[k];
+    }
+}
+
+static void shade(const icg_integrator *in, icg_path *path, const float dir[3], const icg_hit *hit,
                   const ray_state *st, float out[3])
 {
     const icg_material *m = &in->materials[hit->material];
     out[0] = out[1] = out[2] = 0;
+    if (m->type == ICG_MAT_MIXTURE) {
+        shade_mixture(in, path, dir, hit, m, st, out);
+        return;
+    }
     if (m->type == ICG_MAT_ILLUM) {
         /* Radiance's illum: its light comes through the direct calculation
          * alone; a path past a diffuse bounce finds its front opaque and

@@ -19,6 +19,7 @@
 typedef struct {
     const char *type;
     icg_pattern_type kind;
+    bool mixture;       /* two modifiers (foreground, background) come first */
     int leading_exprs;  /* expressions before the files (or the function, for *data and colorpict) */
     int data_files;     /* data or picture files after them */
     bool function;      /* a function of the interpolated values comes first */
@@ -26,12 +27,15 @@ typedef struct {
 } pattern_syntax;
 
 static const pattern_syntax syntaxes[] = {
-    {"brightfunc", ICG_PATTERN_BRIGHTFUNC, 1, 0, false, false},
-    {"colorfunc", ICG_PATTERN_COLORFUNC, 3, 0, false, false},
-    {"texfunc", ICG_PATTERN_TEXFUNC, 3, 0, false, false},
-    {"brightdata", ICG_PATTERN_BRIGHTDATA, 0, 1, true, true},
-    {"colordata", ICG_PATTERN_COLORDATA, 0, 3, true, true},
-    {"colorpict", ICG_PATTERN_COLORPICT, 0, 1, true, true},
+    {"brightfunc", ICG_PATTERN_BRIGHTFUNC, false, 1, 0, false, false},
+    {"colorfunc", ICG_PATTERN_COLORFUNC, false, 3, 0, false, false},
+    {"texfunc", ICG_PATTERN_TEXFUNC, false, 3, 0, false, false},
+    {"brightdata", ICG_PATTERN_BRIGHTDATA, false, 0, 1, true, true},
+    {"colordata", ICG_PATTERN_COLORDATA, false, 0, 3, true, true},
+    {"colorpict", ICG_PATTERN_COLORPICT, false, 0, 1, true, true},
+    {"mixfunc", ICG_PATTERN_MIXFUNC, true, 1, 0, false, false},
+    {"mixdata", ICG_PATTERN_MIXDATA, true, 0, 1, true, true},
+    {"mixpict", ICG_PATTERN_MIXPICT, true, 0, 1, true, true},
 };
 #define SYNTAX_COUNT ((int)(sizeof syntaxes / sizeof syntaxes[0]))
 
@@ -102,6 +106,45 @@ static icg_status pattern_transform(icg_pattern *p, const char *const *words, in
     return ICG_OK;
 }
 
+/* A mixture of two materials is a material whose coefficient is a
+ * pattern; of two patterns (or a pattern and void), a pattern that mixes
+ * their colours. The operands are the latest definitions of their names. */
+static icg_status add_mixture(icg_scene *s, icg_pattern *p, char operand[2][64], icg_error *err)
+{
+    int material[2] = {-1, -1}, pattern[2] = {-1, -1};
+    for (int k = 0; k < 2; k++) {
+        if (!strcmp(operand[k], "void"))
+            continue;
+        material[k] = icg_scene_find_material(s, operand[k]);
+        pattern[k] = icg_scene_find_pattern(s, operand[k]);
+        if (material[k] < 0 && pattern[k] < 0)
+            return icg_error_set(err, ICG_ERR_INPUT, "undefined modifier '%s'", operand[k]);
+    }
+    bool of_materials = material[0] >= 0 || material[1] >= 0;
+    if (of_materials && (pattern[0] >= 0 || pattern[1] >= 0))
+        return icg_error_set(err, ICG_ERR_INPUT, "mixes a material with a pattern ('%s', '%s'): mix two materials "
+                             "or two patterns", operand[0], operand[1]);
+    if (!of_materials) { /* mixes patterns: a pattern itself */
+        p->mix_pattern[0] = pattern[0];
+        p->mix_pattern[1] = pattern[1];
+        return icg_scene_add_pattern(s, p, err);
+    }
+    /* the coefficient's pattern, under a name of its own, then the material under the mixture's */
+    char name[64];
+    snprintf(name, sizeof name, "%s", p->name);
+    snprintf(p->name, sizeof p->name, "%.50s`mix", name);
+    icg_material m;
+    memset(&m, 0, sizeof m);
+    m.type = ICG_MAT_MIXTURE;
+    snprintf(m.name, sizeof m.name, "%s", name);
+    m.pattern = m.alternate = -1;
+    m.mix[0] = material[0];
+    m.mix[1] = material[1];
+    m.mix_coef = s->pattern_count; /* the pattern added next; the material first, so a failure leaves p ours */
+    icg_status st = icg_scene_add_material(s, &m, err);
+    return st ? st : icg_scene_add_pattern(s, p, err);
+}
+
 icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, int modifier, int nstr,
                              const char *const *strs, int nreal, const double *reals, const char *file, int line,
                              const char *dir, const icg_xform *xf, icg_error *err)
@@ -119,6 +162,11 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
     snprintf(p->dir, sizeof p->dir, "%s", dir ? dir : ".");
     icg_status st = copy_word(p->name, sizeof p->name, name, "a pattern's name", err);
     int at = 0;
+    char operand[2][64] = {"", ""};
+    p->mix_pattern[0] = p->mix_pattern[1] = -1;
+    for (int k = 0; !st && syn->mixture && k < 2; k++)
+        st = at < nstr ? copy_word(operand[k], sizeof operand[k], strs[at++], "a modifier's name", err)
+                       : icg_error_set(err, ICG_ERR_INPUT, "needs the foreground and background modifiers first");
     if (!st && syn->function)
         st = at < nstr ? copy_word(p->func, sizeof p->func, strs[at++], "a function name", err)
                        : icg_error_set(err, ICG_ERR_INPUT, "needs a function name as its first string argument");
@@ -130,6 +178,8 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
             else
                 at++;
     }
+    if (!st && syn->mixture && modifier >= 0)
+        st = icg_error_set(err, ICG_ERR_INPUT, "a mixture takes no modifier (Radiance: inappropriate modifier)");
     if (syn->kind == ICG_PATTERN_COLORPICT && !st) { /* colorpict: rfunc gfunc bfunc */
         if (nstr < 3 || strcmp(strs[0], "red") || strcmp(strs[1], "green") || strcmp(strs[2], "blue"))
             st = icg_error_set(err, ICG_ERR_INPUT, "colorpict's functions must be 'red green blue' (others are "
@@ -159,8 +209,8 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
         else if (!(p->expr[p->expr_count++] = strdup(strs[at++])))
             st = icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
     }
-    if (!st && syn->kind == ICG_PATTERN_COLORPICT && p->expr_count != 2)
-        st = icg_error_set(err, ICG_ERR_INPUT, "colorpict needs two coordinate expressions (u and v), got %d",
+    if (!st && (syn->kind == ICG_PATTERN_COLORPICT || syn->kind == ICG_PATTERN_MIXPICT) && p->expr_count != 2)
+        st = icg_error_set(err, ICG_ERR_INPUT, "%s needs two coordinate expressions (u and v), got %d", type,
                            p->expr_count);
     if (!st && at < nstr && !starts_transform(strs[at]))
         st = icg_error_set(err, ICG_ERR_INPUT, "unexpected argument '%s' where a transform may start", strs[at]);
@@ -173,7 +223,9 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
             memcpy(p->args, reals, (size_t)nreal * sizeof *p->args);
         p->arg_count = nreal;
     }
-    if (!st)
+    if (!st && syn->mixture)
+        st = add_mixture(s, p, operand, err);
+    else if (!st)
         st = icg_scene_add_pattern(s, p, err);
     if (st) {
         for (int k = 0; k < p->expr_count; k++)

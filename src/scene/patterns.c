@@ -79,13 +79,14 @@ static icg_status compile_one(icg_scene *s, const icg_pattern *p, icg_compiled_p
         st = icg_cal_compile(s->cal, p->expr[k], p->origin, &c->expr[k], err);
     if (!st && p->func[0])
         st = icg_cal_compile(s->cal, p->func, p->origin, &c->func, err);
-    if (!st && p->type == ICG_PATTERN_COLORPICT)
+    if (!st && (p->type == ICG_PATTERN_COLORPICT || p->type == ICG_PATTERN_MIXPICT))
         st = picture_data(p->files[0], c->data, err);
     else
         for (int k = 0; !st && k < 3 && p->files[k][0]; k++)
             st = icg_data_load(p->files[k], &c->data[k], err);
     int dims = c->data[0] ? c->data[0]->dims : 0;
-    if (!st && (p->type == ICG_PATTERN_BRIGHTDATA || p->type == ICG_PATTERN_COLORDATA) && dims != p->expr_count)
+    bool data = p->type == ICG_PATTERN_BRIGHTDATA || p->type == ICG_PATTERN_COLORDATA || p->type == ICG_PATTERN_MIXDATA;
+    if (!st && data && dims != p->expr_count)
         st = icg_error_set(err, ICG_ERR_INPUT, "%s: its data file has %d dimension%s but %d coordinate%s given",
                            p->files[0], dims, dims == 1 ? "" : "s", p->expr_count, p->expr_count == 1 ? " is" : "s are");
     for (int k = 1; !st && p->type == ICG_PATTERN_COLORDATA && k < 3; k++)
@@ -153,8 +154,8 @@ static void set_channels(const icg_pattern *p, const icg_pattern_ray *r, double 
     ch[25] = ch[26] = 0;
 }
 
-static void apply_one(const icg_scene *s, int i, const icg_pattern_ray *r, icg_cal_state *state, float color[3],
-                      float pert[3])
+/* A mixture's coefficient, bounded to [0, 1] as Radiance's raymixture does. */
+static double coefficient(const icg_scene *s, int i, const icg_pattern_ray *r, icg_cal_state *state)
 {
     const icg_pattern *p = &s->patterns[i];
     const icg_compiled_pattern *c = &s->compiled[i];
@@ -162,8 +163,65 @@ static void apply_one(const icg_scene *s, int i, const icg_pattern_ray *r, icg_c
     set_channels(p, r, ch);
     icg_cal_env env = {ch, ICG_CAL_RAY_CHANNELS, p->args, p->arg_count};
     icg_cal_state_new_ray(state);
+    double coef = 0, pt[ICG_DATA_MAX_DIMS];
+    if (p->type == ICG_PATTERN_MIXFUNC) {
+        coef = icg_cal_eval(s->cal, c->expr[0], state, &env);
+    } else if (p->type == ICG_PATTERN_MIXDATA) {
+        for (int k = 0; k < p->expr_count; k++)
+            pt[k] = icg_cal_eval(s->cal, c->expr[k], state, &env);
+        double d = icg_data_value(c->data[0], pt);
+        coef = icg_cal_call(s->cal, c->func, &d, 1, state, &env);
+    } else if (p->type == ICG_PATTERN_MIXPICT) {
+        pt[1] = icg_cal_eval(s->cal, c->expr[0], state, &env);
+        pt[0] = icg_cal_eval(s->cal, c->expr[1], state, &env);
+        double rgb[3];
+        for (int k = 0; k < 3; k++)
+            rgb[k] = icg_data_value(c->data[k], pt);
+        coef = icg_cal_call(s->cal, c->func, rgb, 3, state, &env);
+    }
+    return isfinite(coef) ? fmin(1, fmax(0, coef)) : 0;
+}
+
+double icg_scene_mixture_coefficient(const icg_scene *s, const icg_material *mixture, const icg_pattern_ray *ray,
+                                     icg_cal_state *state)
+{
+    return state ? coefficient(s, mixture->mix_coef, ray, state) : 0.5;
+}
+
+static void apply_chain(const icg_scene *s, int pattern, const icg_pattern_ray *ray, icg_cal_state *state,
+                        float color[3], float pert[3], int depth);
+
+static void apply_one(const icg_scene *s, int i, const icg_pattern_ray *r, icg_cal_state *state, float color[3],
+                      float pert[3], int depth)
+{
+    const icg_pattern *p = &s->patterns[i];
+    const icg_compiled_pattern *c = &s->compiled[i];
+    if (p->type == ICG_PATTERN_MIXFUNC || p->type == ICG_PATTERN_MIXDATA || p->type == ICG_PATTERN_MIXPICT) {
+        /* a mixture of patterns: each side's colour and perturbation, weighed (void: no change) */
+        double coef = coefficient(s, i, r, state);
+        float side_color[2][3], side_pert[2][3];
+        for (int k = 0; k < 2; k++) {
+            for (int j = 0; j < 3; j++)
+                side_color[k][j] = 1, side_pert[k][j] = 0;
+            if (p->mix_pattern[k] >= 0 && depth < 8)
+                apply_chain(s, p->mix_pattern[k], r, state, side_color[k], side_pert[k], depth + 1);
+        }
+        for (int j = 0; j < 3; j++) {
+            color[j] *= (float)(coef * side_color[0][j] + (1 - coef) * side_color[1][j]);
+            pert[j] += (float)(coef * side_pert[0][j] + (1 - coef) * side_pert[1][j]);
+        }
+        return;
+    }
+    double ch[ICG_CAL_RAY_CHANNELS];
+    set_channels(p, r, ch);
+    icg_cal_env env = {ch, ICG_CAL_RAY_CHANNELS, p->args, p->arg_count};
+    icg_cal_state_new_ray(state);
     double v[3] = {1, 1, 1}, pt[ICG_DATA_MAX_DIMS];
     switch (p->type) {
+    case ICG_PATTERN_MIXFUNC:
+    case ICG_PATTERN_MIXDATA:
+    case ICG_PATTERN_MIXPICT:
+        break; /* above */
     case ICG_PATTERN_BRIGHTFUNC:
         v[0] = v[1] = v[2] = icg_cal_eval(s->cal, c->expr[0], state, &env);
         break;
@@ -201,12 +259,17 @@ static void apply_one(const icg_scene *s, int i, const icg_pattern_ray *r, icg_c
         color[k] *= isfinite(v[k]) ? (float)v[k] : 0.0f;
 }
 
+static void apply_chain(const icg_scene *s, int pattern, const icg_pattern_ray *ray, icg_cal_state *state,
+                        float color[3], float pert[3], int depth)
+{
+    /* from the material's own modifier outwards, as Radiance's raytexture */
+    for (int i = pattern, guard = 0; i >= 0 && guard < s->pattern_count; i = s->patterns[i].modifier, guard++)
+        apply_one(s, i, ray, state, color, pert, depth);
+}
+
 void icg_scene_pattern_apply(const icg_scene *s, int pattern, const icg_pattern_ray *ray, icg_cal_state *state,
                              float color[3], float pert[3])
 {
-    if (!state) /* a path that only asks where light can go (the virtual sources' pretest) */
-        return;
-    /* from the material's own modifier outwards, as Radiance's raytexture */
-    for (int i = pattern, guard = 0; i >= 0 && guard < s->pattern_count; i = s->patterns[i].modifier, guard++)
-        apply_one(s, i, ray, state, color, pert);
+    if (state) /* NULL: a path that only asks where light can go (the virtual sources' pretest) */
+        apply_chain(s, pattern, ray, state, color, pert, 0);
 }

@@ -22,8 +22,11 @@ typedef enum {
     ICG_MAT_LIGHT,   /* emits radiance `color` on the front side; sampled as a light */
     ICG_MAT_GLOW,    /* emits radiance `color`; a light source only within glow_radius */
     ICG_MAT_ANTIMATTER, /* cuts holes: inside it rays do not see the materials it names (Radiance's m_clip) */
-    ICG_MAT_ILLUM    /* a secondary light source (mkillum's windows): sampled as a light of radiance
+    ICG_MAT_ILLUM,   /* a secondary light source (mkillum's windows): sampled as a light of radiance
                         `color`; otherwise its alternate material, or nothing when that is void */
+    ICG_MAT_MIXTURE  /* Radiance's mixfunc, mixdata, mixpict of two materials: each hit is shaded
+                        as `mix[0]` times the coefficient its pattern `mix_coef` gives plus `mix[1]`
+                        times the rest (-1: void, the ray goes on) */
 } icg_material_type;
 
 #define ICG_MAX_CLIP 8 /* materials one antimatter names, and that a ray can be blind to at once */
@@ -53,6 +56,8 @@ typedef struct {
     int alternate;       /* illum: the material it is for every ray but the direct calculation's, or -1
                             (void: transparent); antimatter: the material that shades the wall of
                             its hole, or -1 (void: none) */
+    int mix[2];          /* mixture: the foreground and background materials, -1 for void */
+    int mix_coef;        /* mixture: the pattern that gives the foreground's share */
     int clip[8];         /* antimatter: the materials whose surfaces it cuts (ICG_MAX_CLIP) */
     int clip_count;
     bool spot;           /* a light from a `spotlight`: it emits within a cone only */
@@ -75,7 +80,13 @@ typedef enum {
     ICG_PATTERN_BRIGHTDATA, /* a brightness from a data file at coordinates given by expressions */
     ICG_PATTERN_COLORDATA,  /* a colour from three data files */
     ICG_PATTERN_COLORPICT,  /* a colour from a picture (Radiance RGBE) at (u, v) given by expressions */
-    ICG_PATTERN_TEXFUNC     /* a normal perturbation: three expressions */
+    ICG_PATTERN_TEXFUNC,    /* a normal perturbation: three expressions */
+    /* mixtures (Radiance's mixfunc, mixdata, mixpict): a coefficient that weighs the foreground
+       against the background; of two materials they are an ICG_MAT_MIXTURE, of two patterns a
+       pattern that mixes theirs (mix_pattern) */
+    ICG_PATTERN_MIXFUNC,    /* the coefficient from an expression */
+    ICG_PATTERN_MIXDATA,    /* from a data file */
+    ICG_PATTERN_MIXPICT     /* from a picture, through a function of its r, g, b */
 } icg_pattern_type;
 
 #define ICG_PATTERN_MAX_EXPR 8 /* expressions of one pattern (data coordinates up to 6, colours 3) */
@@ -84,6 +95,8 @@ typedef struct {
     icg_pattern_type type;
     char name[64];
     int modifier;        /* the pattern that modifies this one, or -1 */
+    int mix_pattern[2];  /* a mixture of patterns: the foreground's and background's chains (-1 void);
+                            both -1 for a mixture of materials (or of void and void) */
     char func[256];      /* brightdata, colordata, colorpict: the function of the interpolated values */
     char files[3][4096]; /* data files (colordata: r g b) or the picture, resolved; unused: "" */
     char calfile[4096];  /* the .cal file ("" for "."), found on RAYPATH when compiled */
@@ -288,6 +301,10 @@ icg_status icg_scene_cal_state_create(const icg_scene *scene, icg_cal_state **st
  * (world space) to pert. */
 void icg_scene_pattern_apply(const icg_scene *scene, int pattern, const icg_pattern_ray *ray, icg_cal_state *state,
                              float color[3], float pert[3]);
+
+/* A mixture material's foreground share at this hit, in [0, 1]. */
+double icg_scene_mixture_coefficient(const icg_scene *scene, const icg_material *mixture, const icg_pattern_ray *ray,
+                                     icg_cal_state *state);
 
 /* Raw Embree scene handle (RTCScene) for benchmarks comparing raw throughput. */
 void *icg_scene_embree(const icg_scene *scene);

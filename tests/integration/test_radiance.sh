@@ -9,7 +9,10 @@
 # illum, a room lit by the sun through a mirror light shelf, and a room lit
 # through a partition of trans panels (diffuse, clear, frosted), and a water
 # tank with a glass marble and a crystal ball (dielectric, interface), and a
-# round portal cut through a thick wall by antimatter. Then the
+# round portal cut through a thick wall by antimatter, a room of patterns,
+# textures and mixtures (a lamp's distribution from a data file, a picture,
+# .cal functions), and a scene made by the built-in generators (gensky,
+# genbox -r, genprism, genblinds, xform -a). Then the
 # light of virtual sources alone (-dr 1 less -dr 0, at -ab 0): a planar
 # mirror's images of the sun and a lamp, with their shadows, within 3% of
 # rpict's. Prints the table.
@@ -37,6 +40,8 @@ cases=(
     "scenes/checks/trans.rad scenes/checks/trans.vf 1 256 256"
     "scenes/checks/dielectric.rad scenes/checks/dielectric.vf 1 256 256"
     "scenes/checks/antimatter.rad scenes/checks/antimatter.vf 1 256 256"
+    "scenes/checks/patterns.rad scenes/checks/patterns.vf 1 256 64"
+    "scenes/checks/generated.rad scenes/checks/generated.vf 1 256 128"
 )
 for c in "${cases[@]}"; do
     read -r scene view ab ad spp <<<"$c"
