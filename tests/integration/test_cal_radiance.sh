@@ -93,6 +93,23 @@ for ((i = 0; i < n; i++)); do
     compare "$e" "$ours" "${theirs[$i]:-missing}"
 done
 
+# icgrid's own library (src/cal/library.c, used where RAYPATH has no
+# rayinit.cal) against Radiance's rayinit.cal, name by name, on one ray
+lib=(
+    'A1' 'AC' 'PI' 'DEGREE' 'bound(0,1.7,1)' 'Acos(1.3)' 'Asin(-2)' 'Atan2(0,0)' 'Atan2(1,-3)' 'Exp(-200)' 'Sqrt(-1)'
+    'and(1,-1)' 'or(-1,2)' 'not(.5)' 'xor(1,1)' 'abs(-3)' 'sgn(-.2)' 'sq(3)' 'inside(0,.5,1)' 'frac(-2.25)'
+    'mod(-7,3)' 'tri(5.5,2)' 'linterp(.3,2,4)' 'noop(5)' 'clip(1.5)' 'noneg(-1)' 'grey(.2,.5,.9)'
+    'clipgrey(2,2,2)' 'dot(D,N)' 'cross(2,D,P)' 'fade(1,3,2)' 'hermite(1,2,.5,-.5,.3)' 'bezier(1,2,4,3,.6)'
+    'bspline(1,2,4,3,.6)' 'turbulence(.3,.7,.2,.1)' 'turbulencey(.3,.7,.2,.1)' 'unif2norm(.2)' 'unif2norm(.9)'
+    'nrand(3)' 'U' 'V' 'noise3d(2,.1,.2,.3)' 'select(3,D(1),D(2),D(3))'
+)
+for e in "${lib[@]}"; do
+    args=(-c 1=.3 -c 2=.4 -c 3=-.866 -c 4=0 -c 5=.6 -c 6=.8 -c 7=1.5 -c 8=-2 -c 9=.25 -a 4,5,6 -r -- "$e")
+    radiance_lib=$("$caleval" "${args[@]}" 2>/dev/null || echo error)
+    own_lib=$(RAYPATH=/nonexistent "$caleval" "${args[@]}" 2>/dev/null || echo error)
+    compare "library $e" "$own_lib" "$radiance_lib"
+done
+
 printf '%-38s %24s %24s  %s\n' expression icgrid radiance 'relative difference'
 printf '%s\n' "${rows[@]}"
 if ((failed)); then
