@@ -498,6 +498,29 @@ static void shade(const icg_integrator *in, icg_path *path, const float dir[3], 
         shade_mixture(in, path, dir, hit, m, st, out);
         return;
     }
+    if (m->type == ICG_MAT_MIRROR && m->mirror_alternate) {
+        /* Radiance's m_mirror: a ray not yet reflected, or at the back, sees
+         * the alternate (void: nothing, it goes on); a reflected one sees it
+         * only when it is transparent, else the mirror. The mirror's light
+         * reaches the scene through its virtual sources either way. */
+        const icg_material *alt = m->alternate >= 0 ? &in->materials[m->alternate] : NULL;
+        bool unreflected = st->reflections == 0 || !hit->front;
+        bool transparent = alt && (alt->type == ICG_MAT_GLASS || alt->type == ICG_MAT_DIELECTRIC ||
+                                   alt->type == ICG_MAT_INTERFACE || alt->type == ICG_MAT_TRANS);
+        if (unreflected && !alt) {
+            float beyond[3];
+            for (int k = 0; k < 3; k++)
+                beyond[k] = hit->pos[k] + in->offset * dir[k];
+            trace(in, path, beyond, dir, st, out, NULL);
+            return;
+        }
+        if (unreflected || transparent) {
+            icg_hit h = *hit;
+            h.material = m->alternate;
+            shade(in, path, dir, &h, st, out);
+            return;
+        }
+    }
     if (m->type == ICG_MAT_ILLUM) {
         /* Radiance's illum: its light comes through the direct calculation
          * alone; a path past a diffuse bounce finds its front opaque and

@@ -132,8 +132,15 @@ static icg_status add_material(icg_scene *s, const where *w, int nstr, const cha
         m.roughness = (float)r[4];
         m.roughness_v = (float)r[5];
     } else if (!strcmp(t, "mirror") || !strcmp(t, "light")) {
-        if (!strcmp(t, "mirror") && nstr == 1)
-            return bad(err, w, "mirrors with an alternate material are not supported");
+        bool alternate = !strcmp(t, "mirror") && nstr == 1;
+        if (alternate) { /* Radiance's mirror with a substitute for rays not on their way to a light */
+            m.mirror_alternate = true;
+            m.alternate = strcmp(strs[0], "void") ? icg_scene_find_material(s, strs[0]) : -1;
+            if (strcmp(strs[0], "void") && m.alternate < 0)
+                return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "its alternate material '%s' is not defined before it",
+                                     WHERE_ARGS(w), strs[0]);
+            nstr = 0;
+        }
         if ((st = check_counts(w, nstr, nint, nreal, 3, err)) ||
             (st = check_color(w, r, t[0] == 'm' ? "reflectance" : "radiance", err)))
             return st;

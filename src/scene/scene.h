@@ -51,6 +51,9 @@ typedef struct {
                             and seen beyond it, 0 never a source and seen by every ray (skies), < 0
                             never lights anything: seen only from the camera and through pure
                             specular chains from it */
+    bool mirror_alternate; /* mirror: `alternate` (or void, -1) stands in for it to rays that have not been
+                              reflected (camera rays and what they send straight through) and at its back,
+                              and to transparent alternates always; other rays see the mirror (m_mirror) */
     int pattern;         /* the pattern or texture that modifies it (its modifier), the head of a
                             chain through icg_pattern.modifier, or -1 (void) */
     int alternate;       /* illum: the material it is for every ray but the direct calculation's, or -1

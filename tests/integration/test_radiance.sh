@@ -40,6 +40,7 @@ cases=(
     "scenes/checks/trans.rad scenes/checks/trans.vf 1 256 256"
     "scenes/checks/dielectric.rad scenes/checks/dielectric.vf 1 256 256"
     "scenes/checks/antimatter.rad scenes/checks/antimatter.vf 1 256 256"
+    "scenes/checks/mirror_alt.rad scenes/checks/mirror.vf 1 128 128"
     "scenes/checks/patterns.rad scenes/checks/patterns.vf 1 256 64"
     "scenes/checks/generated.rad scenes/checks/generated.vf 1 256 128"
 )
