@@ -156,6 +156,12 @@ int icg_octree_prim_write(FILE *f, const icg_octree_prim *p)
     bad |= put_word(f, p->type);
     bad |= fputc(' ', f) == EOF;
     bad |= put_word(f, p->name);
+    if (!strcmp(p->type, "alias") && p->nstr == 1 && !p->nint && !p->nreal) {
+        bad |= fputc(' ', f) == EOF;   /* `MOD alias NAME TARGET` */
+        bad |= put_word(f, p->strs[0]);
+        bad |= fputs("\n\n", f) < 0;
+        return bad ? EOF : 0;
+    }
     bad |= fprintf(f, "\n%d", p->nstr) < 0;
     for (int i = 0; i < p->nstr; i++) {
         bad |= fputc(' ', f) == EOF;

@@ -83,8 +83,8 @@ icg_status icg_octree_read(const char *path, icg_octree_scene *out, icg_error *e
 void icg_octree_scene_free(icg_octree_scene *s);
 
 /* Writes one primitive as Radiance text (names with spaces quoted, reals
- * with 17 digits so they read back to the same double).  Returns 0, or EOF
- * on a write error. */
+ * with 17 digits so they read back to the same double, an alias as `MOD
+ * alias NAME TARGET`).  Returns 0, or EOF on a write error. */
 int icg_octree_prim_write(FILE *f, const icg_octree_prim *p);
 
 /* Vertex flags (as Radiance's MT_N, MT_UV). */
