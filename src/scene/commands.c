@@ -115,7 +115,7 @@ static icg_status xform_copy(const icg_command_stage *st, const xform_options *o
     if (icg_xform_parse(args, n, parent, out, &first, err))
         return icg_error_prefix(err, "%s: xform: ", where);
     *file_first = o->transform_first + first;
-    char local[ICG_XFORM_NAME_MAX];
+    char local[ICG_XFORM_NAME_MAX + 32]; /* the prefix and a copy's number */
     if (o->array_at >= 0 && o->prefix[0])
         snprintf(local, sizeof local, "%s.%ld", o->prefix, copy);
     else if (o->array_at >= 0)
