@@ -1,0 +1,373 @@
+#!/usr/bin/env bash
+# scripts/radiance-suite.sh: Radiance's own render tests (../shared/radiance-tests,
+# docs/RADIANCE.md "Radiance's own render tests") rendered by icgrid and by
+# Radiance 6.0's rpict, one table row per (rif, view): whether icgrid loads
+# the scene (if not, its first error), both mean luminances, their ratio, the
+# relative RMSE and both times.
+#
+# Each .rif is planned by scripts/radiance/rif.py: the scene files in rad's
+# order (materials, scene, then mkillum's output for the illum files), the
+# view, and the options `rad -n -e` gives rpict, at -ab 1 and -aa 0. rpict
+# renders at 4 x SIZE (-ps 1 -pj 0) and pfilt box-filters it to SIZE, as
+# tests/radiance/compare.sh does; icgrid renders SIZE with --spp samples.
+# Both run in a copy of the suite, to which the stand-in for the missing
+# sunset.hdr is added (a gensky sky, see make_sky); scenes that need the other
+# missing files (vase.rtm, blinds20c.xml) are "missing input" rows.
+#
+# usage: scripts/radiance-suite.sh [options]
+#   --out FILE      the Markdown table (default out/radiance-suite.md)
+#   --suite DIR     the suite (default ../shared/radiance-tests, or $RADIANCE_SUITE)
+#   --work DIR      work folder, kept (default a temporary one, removed)
+#   --size N        picture size (default 64; --quick 16)
+#   --ad N          rpict's -ad at -aa 0 (default 64; --quick 16)
+#   --spp N         icgrid's samples a pixel (default 256; --quick 32)
+#   --timeout S     time limit of each render, and of each mkillum (default 240)
+#   --only "R V"    only view V of R.rif (repeatable)
+#   --quick         small and few samples, only the cases of --expected
+#   --expected FILE "rif view" lines that must load (default
+#                   tests/radiance/suite-expected-load.txt)
+#   --check         exit 1 if a case icgrid loads is not within 5% of rpict's
+#                   mean luminance, or a case of --expected does not load
+# env: ICGRID (default bin/icgrid), TOOLS (default build/tools: imgcmp).
+# Exits 0 when it ran (the table is a report), 2 on bad usage.
+set -euo pipefail
+
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+# shellcheck source=tests/radiance/env.sh
+. "$root/tests/radiance/env.sh"
+
+out=out/radiance-suite.md
+suite=${RADIANCE_SUITE:-$root/../shared/radiance-tests}
+work='' size='' ad='' spp='' limit=240 quick=0 check=0
+expected=$root/tests/radiance/suite-expected-load.txt
+only=()
+
+usage() {
+    sed -n '/^# usage:/,/^# Exits/s/^# \{0,1\}//p' "${BASH_SOURCE[0]}" >&2
+    exit 2
+}
+
+parse_args() {
+    while (($#)); do
+        case $1 in
+        --out | --suite | --work | --size | --ad | --spp | --timeout | --only | --expected)
+            (($# >= 2)) || { echo "radiance-suite.sh: $1 needs a value" >&2; usage; }
+            case $1 in
+            --out) out=$2 ;;
+            --suite) suite=$2 ;;
+            --work) work=$2 ;;
+            --size) size=$2 ;;
+            --ad) ad=$2 ;;
+            --spp) spp=$2 ;;
+            --timeout) limit=$2 ;;
+            --only) only+=("$2") ;;
+            --expected) expected=$2 ;;
+            esac
+            shift 2 ;;
+        --quick) quick=1; shift ;;
+        --check) check=1; shift ;;
+        -h | --help) usage ;;
+        *) echo "radiance-suite.sh: unknown option $1" >&2; usage ;;
+        esac
+    done
+    if ((quick)); then
+        size=${size:-16} ad=${ad:-16} spp=${spp:-32}
+    fi
+    size=${size:-64} ad=${ad:-64} spp=${spp:-256}
+    local n
+    for n in "$size" "$ad" "$spp" "$limit"; do
+        [[ $n =~ ^[1-9][0-9]*$ ]] || { echo "radiance-suite.sh: '$n' is no positive whole number" >&2; exit 2; }
+    done
+    [[ -d $suite ]] || { echo "radiance-suite.sh: no suite at $suite" >&2; exit 2; }
+    [[ -f $expected ]] || { echo "radiance-suite.sh: no file $expected" >&2; exit 2; }
+}
+
+# the cases "rif view" to run: --only, else --quick's expected ones, else all
+wanted() {
+    if ((${#only[@]})); then
+        printf '%s\n' "${only[@]}"
+    elif ((quick)); then
+        expected_cases
+    else
+        local rif v
+        for rif in "$work"/suite/*.rif; do
+            rif=$(basename "$rif" .rif)
+            while read -r v; do echo "$rif $v"; done <"$work/plan/$rif/views"
+        done
+    fi
+}
+
+expected_cases() {
+    sed 's/#.*//' "$expected" | awk 'NF == 2 { print $1, $2 }'
+}
+
+# The stand-in for sunset.hdr (a photograph of the sunset of Nov. 6 2018 in
+# Berkeley): gensky's clear sky without sun for that day at 17:00 PST (the
+# sun at 0.1 degrees, where sunset_sky.rad puts its own sun), seen as
+# fisheye.cal reads it: an angular fisheye of 180 degrees looking west (-x),
+# up +z, so that north (+y) is to the right, as colorpict's -rz 90 turns it.
+# sunset_sky.rad multiplies the picture by 37, so its values are gensky's
+# radiance over 37.
+make_sky() {
+    local dir=$1
+    {
+        gensky 11 6 17:00PST -s -a 37.87 -o 122.27 -m 120 -y 2018
+        printf '%s\n' "skyfunc glow sky_glow 0 0 4 1 1 1 0" "sky_glow source sky 0 0 4 0 0 1 180" \
+            "sky_glow source ground 0 0 4 0 0 -1 180"
+    } >"$dir/standin-sky.rad"
+    oconv "$dir/standin-sky.rad" >"$dir/standin-sky.oct"
+    rpict -vta -vp 0 0 0 -vd -1 0 0 -vu 0 0 1 -vh 180 -vv 180 -x 256 -y 256 -ab 0 "$dir/standin-sky.oct" 2>/dev/null |
+        pcomb -s "$(awk 'BEGIN { printf "%.9g", 1 / 37 }')" - >"$dir/suite/sunset.hdr"
+}
+
+plan_rifs() {
+    local rif rifs
+    mkdir -p "$work/plan"
+    if ((${#only[@]} || quick)); then
+        rifs=$(wanted | awk '{ print $1 }' | sort -u)
+    else
+        rifs=$(for rif in "$work"/suite/*.rif; do basename "$rif" .rif; done)
+    fi
+    for rif in $rifs; do
+        [[ -f $work/suite/$rif.rif ]] || continue
+        (cd "$work/suite" && python3 "$root/scripts/radiance/rif.py" . "$rif.rif" "$work/plan" "$size" "$ad" "$spp") ||
+            echo "rif.py failed on $rif.rif" >"$work/plan/$rif/error"
+    done
+}
+
+# NUL-separated list file -> the array named $2
+# shellcheck disable=SC2034  # into is the caller's array
+read_list() {
+    local -n into=$2
+    into=()
+    [[ -s $1 ]] && mapfile -d '' -t into <"$1"
+    return 0
+}
+
+# the octree of one rif, as rad builds it (with mkillum's output for illum
+# files); once a rif. Prints nothing; leaves $work/oct/RIF.oct or RIF.err
+build_octree() {
+    local rif=$1 plan=$work/plan/$1 oct=$work/oct/$1.oct err=$work/oct/$1.err
+    [[ -e $oct || -e $err ]] && return 0
+    mkdir -p "$work/oct"
+    local -a oconv_args illum mkillum_opts
+    read_list "$plan/oconv" oconv_args
+    read_list "$plan/illum" illum
+    read_list "$plan/mkillum" mkillum_opts
+    if ! (cd "$work/suite" && oconv "${oconv_args[@]}") >"$oct.0" 2>"$err.log"; then
+        echo "oconv: $(last_line "$err.log")" >"$err"
+        return 0
+    fi
+    if ((${#illum[@]})); then
+        echo "radiance-suite: $rif: mkillum ${mkillum_opts[*]} < ${illum[*]}" >&2
+        local flags=() i
+        for i in "${oconv_args[@]}"; do [[ $i == -* ]] && flags+=("$i"); done
+        if ! (cd "$work/suite" && oconv "${flags[@]}" -i "$oct.0" "${illum[@]}" >"$oct.i" &&
+            cat "${illum[@]}" | timeout "$limit" mkillum "${mkillum_opts[@]}" "$oct.i" >"$rif-mkillum.rad" &&
+            oconv "${flags[@]}" -f -i "$oct.0" "$rif-mkillum.rad" >"$oct.1") 2>"$err.log"; then
+            echo "mkillum: $(last_line "$err.log" "timed out after $limit s")" >"$err"
+            return 0
+        fi
+        mv "$oct.1" "$oct"
+    else
+        mv "$oct.0" "$oct"
+    fi
+}
+
+# the last line of a log, cut for a table cell; $2 if the log is empty
+last_line() {
+    local line
+    line=$(grep -v '^[[:space:]]*$' "$1" | tail -n 1 || true)
+    cell "${line:-${2:-failed}}"
+}
+
+# the first error line of icgrid, shortened
+first_error() {
+    local line
+    line=$(grep -m1 -v '^[[:space:]]*$' "$1" || true)
+    line=${line#icgrid render: }
+    line=${line#./}
+    cell "${line:-${2:-failed}}"
+}
+
+cell() {
+    local s=${1//|/\\|}
+    ((${#s} > 120)) && s="${s:0:117}..."
+    printf '%s' "$s"
+}
+
+now() { date +%s.%N; }
+seconds() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", b - a }'; }
+
+# mean luminance (Rec. 709 weights, as imgcmp) of a Radiance picture
+mean_luminance() {
+    pvalue -h -H -d -o "$1" | awk '{ s += 0.2126 * $1 + 0.7152 * $2 + 0.0722 * $3; n++ }
+        END { if (n) printf "%.6g", s / n; else exit 1 }'
+}
+
+# one (rif, view): appends a tab-separated row to $work/rows.tsv:
+# rif view loads icgrid_mean rpict_mean ratio rmse icgrid_s rpict_s note
+run_case() {
+    local rif=$1 view=$2 plan=$work/plan/$1 dir=$work/cases/$1-$2
+    mkdir -p "$dir"
+    local loads=- imean=- rmean=- ratio=- rmse=- its=- rts=- note=
+    if [[ ! -f $work/suite/$rif.rif ]]; then
+        loads="no: no $rif.rif in the suite"
+    elif [[ -s $plan/missing ]]; then
+        loads="missing input: $(tr '\n' ' ' <"$plan/missing" | sed 's/ $//')"
+    elif ! grep -qx -- "$view" "$plan/views"; then
+        loads="no: $rif.rif has no view $view"
+    elif [[ -s $plan/error ]]; then
+        loads="no: $(last_line "$plan/error")"
+    else
+        build_octree "$rif"
+        if [[ -e $work/oct/$rif.err ]]; then
+            loads="no: $(cell "$(cat "$work/oct/$rif.err")")"
+        else
+            render_rpict "$rif" "$view" "$dir"
+            render_icgrid "$rif" "$view" "$dir"
+        fi
+    fi
+    printf '%s\t' "$rif" "$view" "$loads" "$imean" "$rmean" "$ratio" "$rmse" "$its" "$rts" >>"$work/rows.tsv"
+    printf '%s\n' "${note:-}" >>"$work/rows.tsv"
+}
+
+# sets rmean, rts, note (run_case's locals)
+render_rpict() {
+    local rif=$1 view=$2 dir=$3 t0 status=0
+    local -a args
+    read_list "$work/plan/$rif/$view.rpict" args
+    echo "radiance-suite: $rif $view: rpict" >&2
+    t0=$(now)
+    (cd "$work/suite" && timeout "$limit" rpict "${args[@]}" "$work/oct/$rif.oct" 2>"$dir/rpict.log" |
+        pfilt -1 -pa 0 -x "$size" -y "$size") >"$dir/rpict.hdr" || status=$?
+    rts=$(seconds "$t0" "$(now)")
+    if ((status)); then
+        note="rpict: $(last_line "$dir/rpict.log" "timed out after $limit s")"
+        rm -f "$dir/rpict.hdr"
+        return 0
+    fi
+    rmean=$(mean_luminance "$dir/rpict.hdr")
+    pvalue -h -H -df -o "$dir/rpict.hdr" >"$dir/rpict.raw"
+}
+
+# sets loads, imean, ratio, rmse, its, note (run_case's locals)
+render_icgrid() {
+    local rif=$1 view=$2 dir=$3 t0 status=0
+    local -a args files
+    read_list "$work/plan/$rif/$view.icgrid" args
+    read_list "$work/plan/$rif/icgrid" files
+    echo "radiance-suite: $rif $view: icgrid" >&2
+    t0=$(now)
+    (cd "$work/suite" && timeout "$limit" "$ICGRID" render "${args[@]}" -q -o "$dir/icgrid.exr" "${files[@]}") \
+        >"$dir/icgrid.log" 2>&1 || status=$?
+    its=$(seconds "$t0" "$(now)")
+    if ((status == 124)); then
+        loads="no: timed out after $limit s"
+        return 0
+    elif ((status)); then
+        loads="no: $(first_error "$dir/icgrid.log")"
+        return 0
+    fi
+    loads=yes
+    [[ -s $dir/rpict.raw ]] || return 0
+    local cmp
+    if ! cmp=$("$TOOLS/imgcmp" "$dir/icgrid.exr" "$dir/rpict.raw" 2>&1); then
+        note="imgcmp: $(cell "$cmp")"
+        return 0
+    fi
+    imean=$(field icgrid_mean "$cmp")
+    ratio=$(field ratio "$cmp")
+    rmse=$(field rel_rmse "$cmp")
+    within "$ratio" && note="within 5%" || note="OUTSIDE 5%"
+}
+
+field() { awk -v f="$1" '{ for (i = 1; i < NF; i++) if ($i == f) print $(i + 1) }' <<<"$2"; }
+within() { awk -v r="$1" 'BEGIN { exit !(r >= 0.95 && r <= 1.05) }'; }
+
+table() {
+    echo "| rif | view | icgrid loads | icgrid mean | rpict mean | ratio | rel. RMSE | icgrid s | rpict s | notes |"
+    echo "|---|---|---|---|---|---|---|---|---|---|"
+    local rif view loads imean rmean ratio rmse its rts note
+    while IFS=$'\t' read -r rif view loads imean rmean ratio rmse its rts note; do
+        echo "| $rif | $view | $loads | $imean | $rmean | $ratio | $rmse | $its | $rts | $note |"
+    done <"$work/rows.tsv"
+}
+
+summary() {
+    local n loaded missing
+    n=$(wc -l <"$work/rows.tsv")
+    loaded=$(awk -F'\t' '$3 == "yes"' "$work/rows.tsv" | wc -l)
+    missing=$(awk -F'\t' '$3 ~ /^missing input/' "$work/rows.tsv" | wc -l)
+    echo "$n cases: icgrid loads $loaded, $missing need a missing input file, $((n - loaded - missing)) do not load."
+}
+
+report() {
+    {
+        echo "# Radiance's own render tests: icgrid and rpict"
+        echo
+        echo "Written by \`scripts/radiance-suite.sh\` on $(date '+%Y-%m-%d %H:%M'): ${size} x ${size} pixels,"
+        echo "-ab 1 -aa 0; rpict -ad $ad at $((4 * size)) x $((4 * size)), box-filtered by pfilt; icgrid --spp $spp."
+        echo "Mean luminance: Rec. 709 weights of the pictures' RGB (no 179)."
+        echo
+        table
+        echo
+        summary
+    } >"$work/report.md"
+    mkdir -p "$(dirname "$out")"
+    cp "$work/report.md" "$out"
+    cat "$work/report.md"
+}
+
+# --check: 1 if a loaded case is outside 5% (or has no rpict mean to compare
+# with), or an expected case does not load
+verdict() {
+    local bad=0 rif view loads ratio
+    while IFS=$'\t' read -r rif view loads _ _ ratio _; do
+        [[ $loads == yes ]] || continue
+        if [[ $ratio == - ]] || ! within "$ratio"; then
+            echo "radiance-suite: $rif $view: icgrid's mean luminance is not within 5% of rpict's (ratio $ratio)" >&2
+            bad=1
+        fi
+    done <"$work/rows.tsv"
+    while read -r rif view; do
+        if ! awk -F'\t' -v r="$rif" -v v="$view" '$1 == r && $2 == v && $3 == "yes" { f = 1 } END { exit !f }' \
+            "$work/rows.tsv"; then
+            echo "radiance-suite: $rif $view is in $(basename "$expected") but does not load" >&2
+            bad=1
+        fi
+    done < <(expected_cases)
+    return "$bad"
+}
+
+main() {
+    parse_args "$@"
+    radiance_env
+    ICGRID=$(realpath "${ICGRID:-$root/bin/icgrid}")
+    TOOLS=$(realpath "${TOOLS:-$root/build/tools}")
+    [[ -x $ICGRID ]] || { echo "radiance-suite.sh: no icgrid at $ICGRID (make bin/icgrid)" >&2; exit 2; }
+    [[ -x $TOOLS/imgcmp ]] || { echo "radiance-suite.sh: no $TOOLS/imgcmp (make build/tools/imgcmp)" >&2; exit 2; }
+    if [[ -z $work ]]; then
+        work=$(mktemp -d "${TMPDIR:-/tmp}/radiance-suite.XXXXXX")
+        trap 'rm -rf "$work"' EXIT
+    fi
+    mkdir -p "$work"
+    work=$(realpath "$work")
+    rm -rf "$work/suite" "$work/plan" "$work/oct" "$work/cases" "$work/rows.tsv"
+    cp -r "$suite" "$work/suite"
+    rm -rf "$work/suite/ref"
+    make_sky "$work"
+    plan_rifs
+    : >"$work/rows.tsv"
+    local rif view
+    while read -r rif view; do
+        run_case "$rif" "$view"
+    done < <(wanted)
+    report
+    if ((check)); then
+        verdict || exit 1
+    fi
+    return 0
+}
+
+main "$@"
