@@ -32,7 +32,7 @@ SCENEGEN = $(BUILD)/scenegen
 BENCH_SRC = $(wildcard bench/*.c)
 BENCH_BIN = $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 
-.PHONY: all deps test unit integration asan tsan bench install clean help demo cornell scenes
+.PHONY: all deps test unit integration asan tsan bench install clean help demo cornell scenes radiance-suite
 
 all: deps $(BIN)
 
@@ -44,6 +44,7 @@ help:
 	@echo "make bench      benchmarks (prints figures)"
 	@echo "make cornell    render scenes/cornell to out/cornell.exr and out/cornell.png"
 	@echo "make demo       two-pass pipeline on the corridor walk-through (240 frames) into out/demo/"
+	@echo "make radiance-suite  Radiance's own render tests, icgrid against rpict, into out/radiance-suite.md"
 	@echo "make scenes     generate the procedural scenes' geometry (scenes/*/generated/)"
 	@echo "make install    install to PREFIX (default /usr/local)"
 	@echo "make clean      remove build products"
@@ -121,6 +122,11 @@ demo: all scenes
 	    -x 160 -y 120 -ab 2 -aa 0.2 -ad 512 -as 128 \
 	    scenes/corridor/walk.vf scenes/corridor/corridor.rad
 	@echo "demo: frames out/demo/frames/ (previews out/demo/png/), video out/demo/walk.mp4, report out/demo/report.md"
+
+# Radiance's own render tests (../shared/radiance-tests), every rif and view
+# through icgrid and rpict: a table (docs/RADIANCE.md)
+radiance-suite: deps $(BIN) $(BUILD)/tools/imgcmp
+	@ICGRID=$(abspath $(BIN)) TOOLS=$(abspath $(BUILD)/tools) scripts/radiance-suite.sh --out out/radiance-suite.md
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin

@@ -11,8 +11,9 @@
 # renders at 4 x SIZE (-ps 1 -pj 0) and pfilt box-filters it to SIZE, as
 # tests/radiance/compare.sh does; icgrid renders SIZE with --spp samples.
 # Both run in a copy of the suite, to which the stand-in for the missing
-# sunset.hdr is added (a gensky sky, see make_sky); scenes that need the other
-# missing files (vase.rtm, blinds20c.xml) are "missing input" rows.
+# sunset.hdr is added (a gensky sky, see make_sky), and one for Radiance's
+# font helvet.fnt, which pyradiance lacks (make_font); scenes that need the
+# other missing files (vase.rtm, blinds20c.xml) are "missing input" rows.
 #
 # usage: scripts/radiance-suite.sh [options]
 #   --out FILE      the Markdown table (default out/radiance-suite.md)
@@ -120,6 +121,15 @@ make_sky() {
         pcomb -s "$(awk 'BEGIN { printf "%.9g", 1 / 37 }')" - >"$dir/suite/sunset.hdr"
 }
 
+# The stand-in for helvet.fnt, Radiance's library font, which pyradiance
+# lacks (patterns.mat and ballcompare.rad write text with it): every printable
+# character a block of the font's 256 x 256 cell (Radiance's font format:
+# character code, vertex count, then x y of each vertex, 0 to 255).
+make_font() {
+    awk 'BEGIN { print 32, 0; for (c = 33; c <= 126; c++) print c, 4, 40, 0, 216, 0, 216, 200, 40, 200 }' \
+        >"$1/helvet.fnt"
+}
+
 plan_rifs() {
     local rif rifs
     mkdir -p "$work/plan"
@@ -155,7 +165,7 @@ build_octree() {
     read_list "$plan/illum" illum
     read_list "$plan/mkillum" mkillum_opts
     if ! (cd "$work/suite" && oconv "${oconv_args[@]}") >"$oct.0" 2>"$err.log"; then
-        echo "oconv: $(last_line "$err.log")" >"$err"
+        tool_error "$err.log" "oconv failed" >"$err"
         return 0
     fi
     if ((${#illum[@]})); then
@@ -165,7 +175,7 @@ build_octree() {
         if ! (cd "$work/suite" && oconv "${flags[@]}" -i "$oct.0" "${illum[@]}" >"$oct.i" &&
             cat "${illum[@]}" | timeout "$limit" mkillum "${mkillum_opts[@]}" "$oct.i" >"$rif-mkillum.rad" &&
             oconv "${flags[@]}" -f -i "$oct.0" "$rif-mkillum.rad" >"$oct.1") 2>"$err.log"; then
-            echo "mkillum: $(last_line "$err.log" "timed out after $limit s")" >"$err"
+            tool_error "$err.log" "mkillum: timed out after $limit s" >"$err"
             return 0
         fi
         mv "$oct.1" "$oct"
@@ -181,13 +191,26 @@ last_line() {
     cell "${line:-${2:-failed}}"
 }
 
-# the first error line of icgrid, shortened
+# the first error line of icgrid, shortened: "FILE:LINE: what: why" keeps
+# FILE:LINE: what
 first_error() {
     local line
     line=$(grep -m1 -v '^[[:space:]]*$' "$1" || true)
     line=${line#icgrid render: }
     line=${line#./}
+    if [[ $line =~ ^([^:\ ]+:[0-9]+:\ [^:]+):\  ]]; then
+        line=${BASH_REMATCH[1]}
+    fi
     cell "${line:-${2:-failed}}"
+}
+
+# rpict's (or mkillum's) error in its log: the first fatal or error line,
+# else the last line; $2 if the log is empty
+tool_error() {
+    local line
+    line=$(grep -m1 -iE 'fatal|error|cannot' "$1" || true)
+    [[ -n $line ]] || line=$(grep -v '^[[:space:]]*$' "$1" | tail -n 1 || true)
+    cell "${line:-$2}"
 }
 
 cell() {
@@ -240,10 +263,14 @@ render_rpict() {
     echo "radiance-suite: $rif $view: rpict" >&2
     t0=$(now)
     (cd "$work/suite" && timeout "$limit" rpict "${args[@]}" "$work/oct/$rif.oct" 2>"$dir/rpict.log" |
-        pfilt -1 -pa 0 -x "$size" -y "$size") >"$dir/rpict.hdr" || status=$?
+        pfilt -1 -pa 0 -x "$size" -y "$size" 2>"$dir/pfilt.log") >"$dir/rpict.hdr" || status=$?
     rts=$(seconds "$t0" "$(now)")
-    if ((status)); then
-        note="rpict: $(last_line "$dir/rpict.log" "timed out after $limit s")"
+    if ((status == 124)); then
+        note="rpict: timed out after $limit s"
+        rm -f "$dir/rpict.hdr"
+        return 0
+    elif ((status)); then
+        note=$(tool_error "$dir/rpict.log" "rpict failed")
         rm -f "$dir/rpict.hdr"
         return 0
     fi
@@ -357,6 +384,7 @@ main() {
     cp -r "$suite" "$work/suite"
     rm -rf "$work/suite/ref"
     make_sky "$work"
+    [[ -e $work/suite/helvet.fnt ]] || make_font "$work/suite"
     plan_rifs
     : >"$work/rows.tsv"
     local rif view

@@ -60,7 +60,7 @@ SAMPLING_ONLY = {
 
 # file name endings that name an input file in a scene file or a command
 INPUT_ENDINGS = (".rad", ".mat", ".rtm", ".xml", ".hdr", ".pic", ".dat", ".cal",
-                 ".octf", ".oct", ".tif", ".pts", ".obj", ".mgf")
+                 ".octf", ".oct", ".tif", ".pts", ".obj", ".mgf", ".fnt")
 
 
 def read_rif(path):
