@@ -160,27 +160,47 @@ build_octree() {
     local rif=$1 plan=$work/plan/$1 oct=$work/oct/$1.oct err=$work/oct/$1.err
     [[ -e $oct || -e $err ]] && return 0
     mkdir -p "$work/oct"
-    local -a oconv_args illum mkillum_opts
+    local -a oconv_args illum
     read_list "$plan/oconv" oconv_args
     read_list "$plan/illum" illum
-    read_list "$plan/mkillum" mkillum_opts
     if ! (cd "$work/suite" && oconv "${oconv_args[@]}") >"$oct.0" 2>"$err.log"; then
         tool_error "$err.log" "oconv failed" >"$err"
         return 0
     fi
     if ((${#illum[@]})); then
-        echo "radiance-suite: $rif: mkillum ${mkillum_opts[*]} < ${illum[*]}" >&2
-        local flags=() i
-        for i in "${oconv_args[@]}"; do [[ $i == -* ]] && flags+=("$i"); done
-        if ! (cd "$work/suite" && oconv "${flags[@]}" -i "$oct.0" "${illum[@]}" >"$oct.i" &&
-            cat "${illum[@]}" | timeout "$limit" mkillum "${mkillum_opts[@]}" "$oct.i" >"$rif-mkillum.rad" &&
-            oconv "${flags[@]}" -f -i "$oct.0" "$rif-mkillum.rad" >"$oct.1") 2>"$err.log"; then
-            tool_error "$err.log" "mkillum: timed out after $limit s" >"$err"
-            return 0
-        fi
-        mv "$oct.1" "$oct"
+        run_mkillum "$rif" "$oct" "$err" "${oconv_args[@]}" || return 0
     else
         mv "$oct.0" "$oct"
+    fi
+}
+
+# rad's mkillum step: OCT.0 and the illum files -> mkillum -> RIF-mkillum.rad,
+# OCT = OCT.0 and that; 1 (and ERR says why) if a step fails
+run_mkillum() {
+    local rif=$1 oct=$2 err=$3 status=0 i
+    shift 3
+    local -a illum mkillum_opts flags=()
+    read_list "$work/plan/$rif/illum" illum
+    read_list "$work/plan/$rif/mkillum" mkillum_opts
+    for i in "$@"; do [[ $i == -* ]] && flags+=("$i"); done
+    echo "radiance-suite: $rif: mkillum ${mkillum_opts[*]} < ${illum[*]}" >&2
+    if ! (cd "$work/suite" && oconv "${flags[@]}" -i "$oct.0" "${illum[@]}") >"$oct.i" 2>"$err.log"; then
+        tool_error "$err.log" "oconv -i failed" >"$err"
+        return 1
+    fi
+    (cd "$work/suite" && cat "${illum[@]}" | timeout "$limit" mkillum "${mkillum_opts[@]}" "$oct.i" \
+        >"$rif-mkillum.rad") 2>"$err.log" || status=$?
+    if ((status == 124)); then
+        echo "mkillum: timed out after $limit s" >"$err"
+        return 1
+    elif ((status)); then
+        tool_error "$err.log" "mkillum failed" >"$err"
+        return 1
+    fi
+    if ! (cd "$work/suite" && oconv "${flags[@]}" -f -i "$oct.0" "$rif-mkillum.rad") >"$oct" 2>"$err.log"; then
+        rm -f "$oct"
+        tool_error "$err.log" "oconv -f -i failed" >"$err"
+        return 1
     fi
 }
 
@@ -230,22 +250,23 @@ mean_luminance() {
 
 # one (rif, view): appends a tab-separated row to $work/rows.tsv:
 # rif view loads icgrid_mean rpict_mean ratio rmse icgrid_s rpict_s note
+# (every field but the note is non-empty: read with IFS=tab joins empty ones)
 run_case() {
     local rif=$1 view=$2 plan=$work/plan/$1 dir=$work/cases/$1-$2
     mkdir -p "$dir"
     local loads=- imean=- rmean=- ratio=- rmse=- its=- rts=- note=
     if [[ ! -f $work/suite/$rif.rif ]]; then
-        loads="no: no $rif.rif in the suite"
+        loads="not run" note="no $rif.rif in the suite"
     elif [[ -s $plan/missing ]]; then
         loads="missing input: $(tr '\n' ' ' <"$plan/missing" | sed 's/ $//')"
     elif ! grep -qx -- "$view" "$plan/views"; then
-        loads="no: $rif.rif has no view $view"
+        loads="not run" note="$rif.rif has no view $view"
     elif [[ -s $plan/error ]]; then
-        loads="no: $(last_line "$plan/error")"
+        loads="not run" note=$(last_line "$plan/error")
     else
         build_octree "$rif"
         if [[ -e $work/oct/$rif.err ]]; then
-            loads="no: $(cell "$(cat "$work/oct/$rif.err")")"
+            loads="not run" note=$(cell "$(cat "$work/oct/$rif.err")")
         else
             render_rpict "$rif" "$view" "$dir"
             render_icgrid "$rif" "$view" "$dir"
@@ -262,9 +283,11 @@ render_rpict() {
     read_list "$work/plan/$rif/$view.rpict" args
     echo "radiance-suite: $rif $view: rpict" >&2
     t0=$(now)
-    (cd "$work/suite" && timeout "$limit" rpict "${args[@]}" "$work/oct/$rif.oct" 2>"$dir/rpict.log" |
-        pfilt -1 -pa 0 -x "$size" -y "$size" 2>"$dir/pfilt.log") >"$dir/rpict.hdr" || status=$?
+    (cd "$work/suite" && timeout "$limit" rpict "${args[@]}" "$work/oct/$rif.oct") >"$dir/rpict.unf" \
+        2>"$dir/rpict.log" || status=$?
     rts=$(seconds "$t0" "$(now)")
+    ((status)) || pfilt -1 -pa 0 -x "$size" -y "$size" "$dir/rpict.unf" >"$dir/rpict.hdr" 2>"$dir/pfilt.log" || status=$?
+    rm -f "$dir/rpict.unf"
     if ((status == 124)); then
         note="rpict: timed out after $limit s"
         rm -f "$dir/rpict.hdr"
@@ -274,8 +297,10 @@ render_rpict() {
         rm -f "$dir/rpict.hdr"
         return 0
     fi
-    rmean=$(mean_luminance "$dir/rpict.hdr")
-    pvalue -h -H -df -o "$dir/rpict.hdr" >"$dir/rpict.raw"
+    if ! rmean=$(mean_luminance "$dir/rpict.hdr") || ! pvalue -h -H -df -o "$dir/rpict.hdr" >"$dir/rpict.raw"; then
+        rmean=- note="rpict: no picture"
+        rm -f "$dir/rpict.raw"
+    fi
 }
 
 # sets loads, imean, ratio, rmse, its, note (run_case's locals)
@@ -306,6 +331,7 @@ render_icgrid() {
     imean=$(field icgrid_mean "$cmp")
     ratio=$(field ratio "$cmp")
     rmse=$(field rel_rmse "$cmp")
+    imean=${imean:--} ratio=${ratio:--} rmse=${rmse:--}
     within "$ratio" && note="within 5%" || note="OUTSIDE 5%"
 }
 
@@ -322,11 +348,10 @@ table() {
 }
 
 summary() {
-    local n loaded missing
-    n=$(wc -l <"$work/rows.tsv")
-    loaded=$(awk -F'\t' '$3 == "yes"' "$work/rows.tsv" | wc -l)
-    missing=$(awk -F'\t' '$3 ~ /^missing input/' "$work/rows.tsv" | wc -l)
-    echo "$n cases: icgrid loads $loaded, $missing need a missing input file, $((n - loaded - missing)) do not load."
+    awk -F'\t' '{ n++ } $3 == "yes" { y++ } $3 ~ /^missing input/ { m++ } $3 == "not run" { r++ }
+        $10 == "within 5%" { w++ }
+        END { printf "%d cases: icgrid loads %d (%d within 5%% of rpict), %d need a missing input file, ", n, y, w, m
+              printf "%d were not run, %d do not load.\n", r, n - y - m - r }' "$work/rows.tsv"
 }
 
 report() {
@@ -389,7 +414,8 @@ main() {
     : >"$work/rows.tsv"
     local rif view
     while read -r rif view; do
-        run_case "$rif" "$view"
+        # a case's failure is its row; this only catches the script's own slips
+        run_case "$rif" "$view" </dev/null || echo "radiance-suite: $rif $view: the script failed on it" >&2
     done < <(wanted)
     report
     if ((check)); then

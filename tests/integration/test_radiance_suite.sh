@@ -47,7 +47,7 @@ check "a missing input and a refused scene" 0 "" "$suite" --quick --out "$tmp/ro
 grep -qE '^\| prism1 \| fish \| missing input: vase\.rtm' "$tmp/rows.md" || bad "no missing-input row for prism1 fish"
 grep -qE '^\| glass \| up \| no: .+ \| - \| [0-9.e+-]+ \|' "$tmp/rows.md" ||
     bad "glass up: no row of icgrid's refusal and rpict's mean"
-grep -qE '^\| nosuch \| def \| no: no nosuch\.rif' "$tmp/rows.md" || bad "no row for an unknown rif"
+grep -qE '^\| nosuch \| def \| not run \|.*\| no nosuch\.rif in the suite \|$' "$tmp/rows.md" || bad "no row for an unknown rif"
 
 # ---- 3. a loaded case, and --check ------------------------------------------------
 echo "room def" >"$tmp/expected.txt"
