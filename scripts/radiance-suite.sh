@@ -394,7 +394,7 @@ verdict() {
 
 main() {
     parse_args "$@"
-    radiance_env
+    radiance_env || exit 2
     ICGRID=$(realpath "${ICGRID:-$root/bin/icgrid}")
     TOOLS=$(realpath "${TOOLS:-$root/build/tools}")
     [[ -x $ICGRID ]] || { echo "radiance-suite.sh: no icgrid at $ICGRID (make bin/icgrid)" >&2; exit 2; }
