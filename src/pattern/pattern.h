@@ -1,6 +1,8 @@
 /* pattern: what Radiance's patterns, textures and mixtures need besides the
  * function language: data files (a grid of values interpolated over up to
- * six coordinates, for brightdata, colordata and light distributions). */
+ * six coordinates, for brightdata, colordata and light distributions), and
+ * polygon fonts and the text laid out in them (brighttext, colortext,
+ * mixtext). */
 #ifndef ICG_PATTERN_H
 #define ICG_PATTERN_H
 
@@ -35,5 +37,94 @@ void icg_data_free(icg_data *data);
  * points; past the grid it extrapolates for one division and then falls
  * off as 1/distance, as Radiance's does. */
 double icg_data_value(const icg_data *data, const double *pt);
+
+/* ---- Fonts: Radiance's polygon font files (helvet.fnt, ...) ---- */
+
+typedef struct icg_font icg_font;
+
+/* What a font holds for one character. The extent always takes in 128 (the
+ * middle of the box), as Radiance's does; a space has no vertices. */
+typedef struct {
+    int vertex_count;
+    int left, right, bottom, top;
+} icg_font_glyph;
+
+/* Reads a font file: glyphs `code vertex-count x y x y ...`, integers, codes
+ * 1..255, coordinates 0..255 with y up, `#` comments. Errors name the file
+ * and line. The font is read-only afterwards and may be shared by threads. */
+icg_status icg_font_load(const char *path, icg_font **font, icg_error *err);
+void icg_font_free(icg_font *font);
+
+/* The mean width of the glyphs that have an area, in font units (Radiance's
+ * width for a space and for proportional spacing). */
+int icg_font_mean_width(const icg_font *font);
+
+/* False when the font has no glyph for c; else fills *info (if not NULL). */
+bool icg_font_glyph_info(const icg_font *font, unsigned char c, icg_font_glyph *info);
+
+/* Whether (x, y), in font units (0..255 each way, y up), is inside the glyph
+ * of c, decided as Radiance decides (its unit cell within the glyph's
+ * extent, then even-odd crossings). False for a character without glyph. */
+bool icg_font_inside(const icg_font *font, unsigned char c, double x, double y);
+
+/* ---- Text patterns: brighttext, colortext, mixtext ---- */
+
+typedef enum { ICG_TEXT_BRIGHT, ICG_TEXT_COLOR, ICG_TEXT_MIX } icg_text_kind;
+
+/* A text pattern's real arguments:
+ *   brighttext: A(3) R(3) D(3) foreground background [spacing]   11 or 12
+ *   colortext:  A(3) R(3) D(3) fore-rgb(3) back-rgb(3) [spacing]  15 or 16
+ *   mixtext:    A(3) R(3) D(3) [spacing]                           9 or 10
+ * A is the upper left corner of the text, R one character to the right, D
+ * one line down. brighttext's brightness fills all three of foreground and
+ * background; mixtext has neither (its modifiers are strings). The spacing,
+ * when given (even 0), also changes what R measures: mean glyph width plus
+ * 255 |spacing| font units instead of a whole 255-unit cell. A positive
+ * spacing sets the characters proportionally (justified between tab stops
+ * of three or more spaces), a negative one squeezes them to their own
+ * widths; either way |spacing| is the gap between glyphs in cells. */
+typedef struct {
+    double origin[3], right[3], down[3];
+    double foreground[3], background[3];
+    bool has_spacing;
+    double spacing;
+} icg_text_args;
+
+/* Checks and decodes `count` reals; more than the table above are ignored,
+ * as Radiance ignores them. */
+icg_status icg_text_args_parse(icg_text_kind kind, const double *reals, int count, icg_text_args *args,
+                               icg_error *err);
+
+typedef struct icg_text icg_text;
+
+/* The text of a pattern, from its string arguments (after mixtext's two
+ * modifiers): `font textfile` (two strings) is the lines of the text file;
+ * `font . word ...` (three or more) is one line, the words from the third
+ * on joined by single spaces (the second string is not read). The caller
+ * resolves the font's and the text file's paths (next to the scene file,
+ * else on RAYPATH). Each constructor loads the font; the icg_text is
+ * read-only afterwards, so any number of threads may test points on it.
+ * Limits: lines of at most ICG_TEXT_MAX_LINE bytes, ICG_TEXT_MAX_CHARS in
+ * all, |spacing| at most ICG_TEXT_MAX_SPACING. */
+#define ICG_TEXT_MAX_LINE 4096
+#define ICG_TEXT_MAX_CHARS (1L << 20)
+#define ICG_TEXT_MAX_SPACING 100.0
+icg_status icg_text_from_words(const char *font_path, const char *const *words, int word_count,
+                               const icg_text_args *args, icg_text **text, icg_error *err);
+icg_status icg_text_from_file(const char *font_path, const char *text_path, const icg_text_args *args,
+                              icg_text **text, icg_error *err);
+/* The lines given (tests, generated text); each is copied. */
+icg_status icg_text_from_lines(const char *font_path, const char *const *lines, int line_count,
+                               const icg_text_args *args, icg_text **text, icg_error *err);
+void icg_text_free(icg_text *text);
+
+/* Whether p, in the pattern's coordinates (after the object's transform),
+ * falls on a character: the foreground (true) or the background. Lock-free,
+ * a handful of edge tests per call. */
+bool icg_text_inside(const icg_text *text, const double p[3]);
+
+/* The number of lines, and line i's width in font units (for tools). */
+int icg_text_line_count(const icg_text *text);
+int icg_text_line_width(const icg_text *text, int line);
 
 #endif
