@@ -80,9 +80,9 @@ typedef enum { ICG_TEXT_BRIGHT, ICG_TEXT_COLOR, ICG_TEXT_MIX } icg_text_kind;
  * background; mixtext has neither (its modifiers are strings). The spacing,
  * when given (even 0), also changes what R measures: mean glyph width plus
  * 255 |spacing| font units instead of a whole 255-unit cell. A positive
- * spacing sets the characters proportionally (justified between tab stops
- * of three or more spaces), a negative one squeezes them to their own
- * widths; either way |spacing| is the gap between glyphs in cells. */
+ * spacing sets the characters proportionally (each run between tabs of
+ * three or more spaces takes mean width + 255 spacing a character), a
+ * negative one squeezes them to their own widths, 255 |spacing| apart. */
 typedef struct {
     double origin[3], right[3], down[3];
     double foreground[3], background[3];

@@ -120,10 +120,7 @@ static double dot(const double a[3], const double b[3])
 
 /* ---- layout: the advance before each character, advance[0 .. n] ---- */
 
-static bool has_glyph(const icg_font *f, unsigned char c, icg_font_glyph *g)
-{
-    return icg_font_glyph_info(f, c, g);
-}
+#define has_glyph icg_font_glyph_info
 
 /* Each character with a glyph takes a whole cell. */
 static void layout_uniform(const icg_font *f, const unsigned char *s, int n, int64_t *adv)
@@ -293,10 +290,12 @@ static icg_status build(icg_text *t, const line_list *l, const icg_text_args *a,
         int64_t width = 0;
         for (int k = 0; k <= n; k++)
             width += adv[k];
-        if (width > INT_MAX / 2 || width < 0) {
+        if (width > INT_MAX / 2) {
             free(adv);
             return icg_error_set(err, ICG_ERR_INPUT, "text pattern: line %d is too wide to lay out", i + 1);
         }
+        if (width < 0) /* proportional spacing can pull a line of tiny glyphs below nothing: none shows */
+            width = 0;
         text_line *ln = &t->lines[i];
         ln->width = width;
         ln->bucket_size = width / (n > 0 ? n : 1) + 1;
