@@ -178,6 +178,9 @@ if [[ -n $helvet ]]; then
         0 0 0  .1 0 0  0 -.25 0  1 0  .15
     case_ helvet-color    color  -0.1017 -0.0531 1.2517 0.7513 520 241 helvet.fnt . Color text -- \
         0 .3 0  .09 .03 0  .06 -.24 0  1 .1 .1  .1 .1 1  -.2
+    # patterns.mat of Radiance's test suite: R along +y, D along +x
+    case_ helvet-patterns  color  -5.6217 0.7017 -5.3517 1.2013 108 400 helvet.fnt . Color -- \
+        -5.6 .75 .5  0 .08 0  .2 0 0  1 .1 .1  .1 .1 1  -.2
 fi
 
 if [[ $failed -gt 0 ]]; then
