@@ -105,7 +105,8 @@ typedef struct icg_text icg_text;
  * else on RAYPATH). Each constructor loads the font; the icg_text is
  * read-only afterwards, so any number of threads may test points on it.
  * Limits: lines of at most ICG_TEXT_MAX_LINE bytes, ICG_TEXT_MAX_CHARS in
- * all, |spacing| at most ICG_TEXT_MAX_SPACING. */
+ * all (a line's end counting as one), |spacing| at most
+ * ICG_TEXT_MAX_SPACING. */
 #define ICG_TEXT_MAX_LINE 4096
 #define ICG_TEXT_MAX_CHARS (1L << 20)
 #define ICG_TEXT_MAX_SPACING 100.0

@@ -208,7 +208,7 @@ static icg_status lines_add(line_list *l, const char *s, size_t n, const char *w
     if (n > ICG_TEXT_MAX_LINE)
         return icg_error_set(err, ICG_ERR_INPUT, "%s: a line of text is longer than %d characters", where,
                              ICG_TEXT_MAX_LINE);
-    if ((long)n > ICG_TEXT_MAX_CHARS - l->chars || l->count >= INT_MAX / 2)
+    if ((long)n + 1 > ICG_TEXT_MAX_CHARS - l->chars) /* each line's end counts too, bounding empty lines */
         return icg_error_set(err, ICG_ERR_INPUT, "%s: the text has more than %ld characters", where,
                              ICG_TEXT_MAX_CHARS);
     if (l->count == l->capacity) {
@@ -225,7 +225,7 @@ static icg_status lines_add(line_list *l, const char *s, size_t n, const char *w
     memcpy(copy, s, n);
     copy[n] = '\0';
     l->lines[l->count++] = copy;
-    l->chars += (long)n;
+    l->chars += (long)n + 1;
     return ICG_OK;
 }
 
