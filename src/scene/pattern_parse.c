@@ -39,10 +39,15 @@ static const pattern_syntax syntaxes[] = {
 };
 #define SYNTAX_COUNT ((int)(sizeof syntaxes / sizeof syntaxes[0]))
 
+static const char *const text_types[] = {"brighttext", "colortext", "mixtext"};
+
 bool icg_pattern_type_known(const char *type)
 {
     for (int i = 0; i < SYNTAX_COUNT; i++)
         if (!strcmp(type, syntaxes[i].type))
+            return true;
+    for (int i = 0; i < 3; i++)
+        if (!strcmp(type, text_types[i]))
             return true;
     return false;
 }
@@ -145,6 +150,68 @@ static icg_status add_mixture(icg_scene *s, icg_pattern *p, char operand[2][64],
     return st ? st : icg_scene_add_pattern(s, p, err);
 }
 
+/* brighttext, colortext, mixtext: `[fore back] font textfile` or `[fore
+ * back] font . words...`, then the reals (origin, right, down, colours,
+ * spacing), which the enclosing xforms transform as Radiance's xform does
+ * (the text has no transform arguments of its own). */
+static icg_status parse_text(icg_scene *s, icg_pattern *p, const char *type, int nstr, const char *const *strs,
+                             const char *dir, const icg_xform *xf, icg_error *err)
+{
+    bool mix = !strcmp(type, "mixtext");
+    p->type = mix ? ICG_PATTERN_MIXTEXT : ICG_PATTERN_TEXT;
+    p->mix_pattern[0] = p->mix_pattern[1] = -1;
+    int at = mix ? 2 : 0;
+    if (nstr < at + 2)
+        return icg_error_set(err, ICG_ERR_INPUT, "needs %sa font and a text file (or '.' and the words)",
+                             mix ? "the foreground and background modifiers, " : "");
+    icg_status st = find_file(dir, strs[at], p->files[0], sizeof p->files[0], err);
+    if (st)
+        return st;
+    if (nstr == at + 2) {
+        if ((st = find_file(dir, strs[at + 1], p->files[1], sizeof p->files[1], err)))
+            return st;
+    } else {
+        size_t len = 1;
+        for (int i = at + 2; i < nstr; i++)
+            len += strlen(strs[i]) + 1;
+        if (!(p->text = malloc(len)))
+            return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
+        p->text[0] = '\0';
+        for (int i = at + 2; i < nstr; i++) {
+            if (i > at + 2)
+                strcat(p->text, " ");
+            strcat(p->text, strs[i]);
+        }
+    }
+    /* the origin is a point, right and down are vectors: all in the world from here */
+    if (p->arg_count >= 9) {
+        float a[3], r[3], d[3];
+        for (int k = 0; k < 3; k++)
+            a[k] = (float)p->args[k], r[k] = (float)p->args[3 + k], d[k] = (float)p->args[6 + k];
+        float wa[3], wr[3], wd[3];
+        icg_xform_point(xf, a, wa);
+        icg_xform_vector(xf, r, wr);
+        icg_xform_vector(xf, d, wd);
+        for (int k = 0; k < 3; k++)
+            p->args[k] = wa[k], p->args[3 + k] = wr[k], p->args[6 + k] = wd[k];
+    }
+    icg_text_args args;
+    if ((st = icg_text_args_parse(mix ? ICG_TEXT_MIX : !strcmp(type, "colortext") ? ICG_TEXT_COLOR : ICG_TEXT_BRIGHT,
+                                  p->args, p->arg_count, &args, err)))
+        return st;
+    icg_xform identity;
+    icg_xform_identity(&identity);
+    if ((st = pattern_transform(p, NULL, 0, &identity, err)))
+        return st;
+    if (!mix)
+        return icg_scene_add_pattern(s, p, err);
+    char operand[2][64];
+    for (int k = 0; k < 2; k++)
+        if ((st = copy_word(operand[k], sizeof operand[k], strs[k], "a modifier's name", err)))
+            return st;
+    return add_mixture(s, p, operand, err);
+}
+
 icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, int modifier, int nstr,
                              const char *const *strs, int nreal, const double *reals, const char *file, int line,
                              const char *dir, const icg_xform *xf, icg_error *err)
@@ -156,11 +223,25 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
     icg_pattern *p = calloc(1, sizeof *p);
     if (!p)
         return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
-    p->type = syn->kind;
     p->modifier = modifier;
     snprintf(p->origin, sizeof p->origin, "%s:%d", file, line);
     snprintf(p->dir, sizeof p->dir, "%s", dir ? dir : ".");
     icg_status st = copy_word(p->name, sizeof p->name, name, "a pattern's name", err);
+    if (!st && nreal > 0) {
+        if (!(p->args = malloc((size_t)nreal * sizeof *p->args)))
+            st = icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
+        else
+            memcpy(p->args, reals, (size_t)nreal * sizeof *p->args);
+        p->arg_count = nreal;
+    }
+    if (!syn) { /* a text */
+        if (!st && !strcmp(type, "mixtext") && modifier >= 0)
+            st = icg_error_set(err, ICG_ERR_INPUT, "a mixture takes no modifier (Radiance: inappropriate modifier)");
+        if (!st)
+            st = parse_text(s, p, type, nstr, strs, dir, xf, err);
+        goto done;
+    }
+    p->type = syn->kind;
     int at = 0;
     char operand[2][64] = {"", ""};
     p->mix_pattern[0] = p->mix_pattern[1] = -1;
@@ -216,21 +297,16 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
         st = icg_error_set(err, ICG_ERR_INPUT, "unexpected argument '%s' where a transform may start", strs[at]);
     if (!st)
         st = pattern_transform(p, strs + at, nstr - at, xf, err);
-    if (!st && nreal > 0) {
-        if (!(p->args = malloc((size_t)nreal * sizeof *p->args)))
-            st = icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
-        else
-            memcpy(p->args, reals, (size_t)nreal * sizeof *p->args);
-        p->arg_count = nreal;
-    }
     if (!st && syn->mixture)
         st = add_mixture(s, p, operand, err);
     else if (!st)
         st = icg_scene_add_pattern(s, p, err);
+done:
     if (st) {
         for (int k = 0; k < p->expr_count; k++)
             free(p->expr[k]);
         free(p->args);
+        free(p->text);
         free(p);
         return icg_error_prefix(err, "%s:%d: %s %s: ", file, line, type, name);
     }

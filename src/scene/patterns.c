@@ -16,6 +16,7 @@ struct icg_compiled_pattern {
     icg_cal_expr expr[ICG_PATTERN_MAX_EXPR];
     icg_cal_expr func;      /* *data: the function of the interpolated value(s); -1 none */
     icg_data *data[3];      /* brightdata: [0]; colordata and colorpict: r, g, b */
+    icg_text *text;         /* text patterns */
 };
 
 /* A picture as Radiance's getpict makes it a data grid: rows from the
@@ -60,10 +61,28 @@ static icg_status picture_data(const char *path, icg_data *rgb[3], icg_error *er
     return ICG_OK;
 }
 
+static icg_status compile_text(const icg_pattern *p, icg_compiled_pattern *c, icg_error *err)
+{
+    icg_text_args args;
+    icg_status st = icg_text_args_parse(p->type == ICG_PATTERN_MIXTEXT ? ICG_TEXT_MIX
+                                        : p->arg_count >= 15            ? ICG_TEXT_COLOR
+                                                                        : ICG_TEXT_BRIGHT,
+                                        p->args, p->arg_count, &args, err);
+    if (st)
+        return st;
+    if (p->text) {
+        const char *line = p->text;
+        return icg_text_from_lines(p->files[0], &line, 1, &args, &c->text, err);
+    }
+    return icg_text_from_file(p->files[0], p->files[1], &args, &c->text, err);
+}
+
 static icg_status compile_one(icg_scene *s, const icg_pattern *p, icg_compiled_pattern *c, const char *dir,
                               icg_error *err)
 {
     c->func = -1;
+    if (p->type == ICG_PATTERN_TEXT || p->type == ICG_PATTERN_MIXTEXT)
+        return compile_text(p, c, err);
     /* Radiance names a file's context after the file, without .cal */
     char context[sizeof p->calfile] = "";
     if (p->calfile[0]) {
@@ -116,9 +135,11 @@ icg_status icg_scene_compile_patterns(icg_scene *s, icg_error *err)
 
 void icg_scene_free_patterns(icg_scene *s)
 {
-    for (int i = 0; s->compiled && i < s->pattern_count; i++)
+    for (int i = 0; s->compiled && i < s->pattern_count; i++) {
         for (int k = 0; k < 3; k++)
             icg_data_free(s->compiled[i].data[k]);
+        icg_text_free(s->compiled[i].text);
+    }
     free(s->compiled);
     icg_cal_free(s->cal);
 }
@@ -154,6 +175,15 @@ static void set_channels(const icg_pattern *p, const icg_pattern_ray *r, double 
     ch[25] = ch[26] = 0;
 }
 
+/* A text's foreground or background, channel k: colortext gives three
+ * reals each, brighttext one. */
+static double icg_text_colour(const icg_pattern *p, bool fore, int k)
+{
+    bool colour = p->arg_count >= 15;
+    int at = 9 + (fore ? 0 : colour ? 3 : 1) + (colour ? k : 0);
+    return at < p->arg_count ? p->args[at] : 0;
+}
+
 /* A mixture's coefficient, bounded to [0, 1] as Radiance's raymixture does. */
 static double coefficient(const icg_scene *s, int i, const icg_pattern_ray *r, icg_cal_state *state)
 {
@@ -164,7 +194,10 @@ static double coefficient(const icg_scene *s, int i, const icg_pattern_ray *r, i
     icg_cal_env env = {ch, ICG_CAL_RAY_CHANNELS, p->args, p->arg_count};
     icg_cal_state_new_ray(state);
     double coef = 0, pt[ICG_DATA_MAX_DIMS];
-    if (p->type == ICG_PATTERN_MIXFUNC) {
+    if (p->type == ICG_PATTERN_MIXTEXT) {
+        double at[3] = {ch[6], ch[7], ch[8]};
+        coef = icg_text_inside(c->text, at) ? 1 : 0;
+    } else if (p->type == ICG_PATTERN_MIXFUNC) {
         coef = icg_cal_eval(s->cal, c->expr[0], state, &env);
     } else if (p->type == ICG_PATTERN_MIXDATA) {
         for (int k = 0; k < p->expr_count; k++)
@@ -196,7 +229,8 @@ static void apply_one(const icg_scene *s, int i, const icg_pattern_ray *r, icg_c
 {
     const icg_pattern *p = &s->patterns[i];
     const icg_compiled_pattern *c = &s->compiled[i];
-    if (p->type == ICG_PATTERN_MIXFUNC || p->type == ICG_PATTERN_MIXDATA || p->type == ICG_PATTERN_MIXPICT) {
+    if (p->type == ICG_PATTERN_MIXFUNC || p->type == ICG_PATTERN_MIXDATA || p->type == ICG_PATTERN_MIXPICT ||
+        p->type == ICG_PATTERN_MIXTEXT) {
         /* a mixture of patterns: each side's colour and perturbation, weighed (void: no change) */
         double coef = coefficient(s, i, r, state);
         float side_color[2][3], side_pert[2][3];
@@ -221,7 +255,15 @@ static void apply_one(const icg_scene *s, int i, const icg_pattern_ray *r, icg_c
     case ICG_PATTERN_MIXFUNC:
     case ICG_PATTERN_MIXDATA:
     case ICG_PATTERN_MIXPICT:
+    case ICG_PATTERN_MIXTEXT:
         break; /* above */
+    case ICG_PATTERN_TEXT: {
+        double at[3] = {ch[6], ch[7], ch[8]};
+        bool fore = icg_text_inside(c->text, at);
+        for (int k = 0; k < 3; k++) /* the arguments past origin, right and down: fore, then back */
+            v[k] = icg_text_colour(p, fore, k);
+        break;
+    }
     case ICG_PATTERN_BRIGHTFUNC:
         v[0] = v[1] = v[2] = icg_cal_eval(s->cal, c->expr[0], state, &env);
         break;

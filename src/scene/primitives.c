@@ -436,7 +436,7 @@ static const char *const unsupported_types[] = {
     "plasfunc", "metfunc",
     "transfunc", "plasdata", "metdata", "transdata", "BRTDfunc", "BSDF", "aBSDF",
     "prism1", "prism2", "mist", "texdata",
-    "colortext", "brighttext", "mixtext", "instance", "ashik2", "WGMDfunc", NULL};
+    "instance", "ashik2", "WGMDfunc", NULL};
 
 /* `mod alias name target`: a second name for a material (Radiance 5+):
  * the target as it is now under its own modifier when `mod` is `inherit`

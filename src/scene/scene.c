@@ -207,6 +207,7 @@ void icg_scene_free(icg_scene *s)
         for (int k = 0; k < s->patterns[i].expr_count; k++)
             free(s->patterns[i].expr[k]);
         free(s->patterns[i].args);
+        free(s->patterns[i].text);
     }
     icg_scene_free_patterns(s);
     free(s->patterns);

@@ -89,7 +89,10 @@ typedef enum {
        pattern that mixes theirs (mix_pattern) */
     ICG_PATTERN_MIXFUNC,    /* the coefficient from an expression */
     ICG_PATTERN_MIXDATA,    /* from a data file */
-    ICG_PATTERN_MIXPICT     /* from a picture, through a function of its r, g, b */
+    ICG_PATTERN_MIXPICT,    /* from a picture, through a function of its r, g, b */
+    /* text (Radiance's brighttext, colortext, mixtext): the foreground where a character is */
+    ICG_PATTERN_TEXT,       /* brighttext, colortext: the foreground or background colour */
+    ICG_PATTERN_MIXTEXT     /* a mixture's coefficient: 1 on a character, else 0 */
 } icg_pattern_type;
 
 #define ICG_PATTERN_MAX_EXPR 8 /* expressions of one pattern (data coordinates up to 6, colours 3) */
@@ -103,6 +106,8 @@ typedef struct {
     char func[256];      /* brightdata, colordata, colorpict: the function of the interpolated values */
     char files[3][4096]; /* data files (colordata: r g b) or the picture, resolved; unused: "" */
     char calfile[4096];  /* the .cal file ("" for "."), found on RAYPATH when compiled */
+    char *text;          /* text patterns: the words of the text joined by spaces, or NULL for the lines of
+                            files[1] (files[0] is the font) */
     char *expr[ICG_PATTERN_MAX_EXPR]; /* the expressions, as written */
     int expr_count;
     double *args;        /* the real arguments: arg(1) ... */
