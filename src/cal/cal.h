@@ -81,6 +81,11 @@ icg_status icg_cal_finalize(icg_cal *cal, icg_error *err);
 /* Whether `name` is defined (as a variable, a function or a built-in). */
 bool icg_cal_defined(const icg_cal *cal, const char *name);
 
+/* The parameter count of the last definition of `name` (0 for a variable),
+ * or -1 when the name has no definition (a built-in alone counts as none):
+ * Radiance's fundefined, which gensurf asks of its optional valid(s,t). */
+int icg_cal_params(const icg_cal *cal, const char *name);
+
 /* Per-thread evaluation state (a stack and the per-ray variable cache). */
 icg_status icg_cal_state_create(const icg_cal *cal, icg_cal_state **state, icg_error *err);
 void icg_cal_state_free(icg_cal_state *state);

@@ -230,6 +230,14 @@ bool icg_cal_defined(const icg_cal *cal, const char *name)
     return s >= 0 && (cal->syms[s].def >= 0 || cal->syms[s].builtin >= 0);
 }
 
+int icg_cal_params(const icg_cal *cal, const char *name)
+{
+    int32_t s = icg_cal_find(cal, name);
+    if (s < 0 || cal->syms[s].def < 0)
+        return -1;
+    return cal->defs[cal->syms[s].def].nparams;
+}
+
 icg_status icg_cal_load_string(icg_cal *cal, const char *text, const char *origin, icg_error *err)
 {
     if (cal->final)
