@@ -16,7 +16,8 @@ static const struct {
     icg_gen_fn fn;
 } generators[] = {
     {"genbox", icg_gen_genbox},       {"genprism", icg_gen_genprism}, {"genblinds", icg_gen_genblinds},
-    {"gensky", icg_gen_gensky},       {"gendaylit", icg_gen_gendaylit},
+    {"gensky", icg_gen_gensky},       {"gendaylit", icg_gen_gendaylit}, {"genrev", icg_gen_genrev},
+    {"genworm", icg_gen_genworm},
 };
 
 /* The generator's name without a directory ("/usr/bin/genbox" -> "genbox"),
@@ -57,7 +58,7 @@ icg_status icg_gen_run(int argc, const char *const *argv, const char *dir, icg_g
     if (!fn)
         return icg_error_set(err, ICG_ERR_INPUT,
                              "%s: not a generator icgrid has built in (genbox, genprism, genblinds, "
-                             "gensky, gendaylit); icgrid runs no other commands",
+                             "gensky, gendaylit, genrev, genworm, gensurf); icgrid runs no other commands",
                              argv[0]);
     size_t before = out->len;
     icg_status st = fn(argc, argv, dir, out, err);

@@ -6,6 +6,7 @@
 
 #include <stdbool.h>
 
+#include "cal/cal.h"
 #include "gen/gen.h"
 
 #define ICG_GEN_PI 3.14159265358979323846
@@ -38,6 +39,38 @@ icg_status icg_gen_optreal(const char *prog, const char *opt, int argc, const ch
  * range can overflow in the arithmetic, and a scene must not get inf or NaN. */
 icg_status icg_gen_finite(const char *prog, const double *v, int n, icg_error *err);
 
+/* ---- the function language for genrev, genworm, gensurf (gencal.c) ---- */
+typedef struct {
+    const char *prog;
+    icg_cal *cal;
+    icg_cal_state *state; /* after icg_gen_cal_finalize */
+} icg_gen_cal;
+
+/* A name space with Radiance's PI, hermite, bezier and bspline. */
+icg_status icg_gen_cal_open(icg_gen_cal *g, const char *prog, icg_error *err);
+void icg_gen_cal_close(icg_gen_cal *g);
+/* Takes -e expr (definitions) or -f file (found as cal finds it, from dir)
+ * at argv[*i], advancing *i past its value; *taken says whether it was one. */
+icg_status icg_gen_cal_option(icg_gen_cal *g, int argc, const char *const *argv, int *i, const char *dir,
+                              bool *taken, icg_error *err);
+/* Defines fname(params) = expr, as Radiance's generators do, after checking
+ * that expr parses alone (`what`, "z(t)", names it in messages), and
+ * compiles a reference to it into *ref. */
+icg_status icg_gen_cal_function(icg_gen_cal *g, const char *fname, const char *params, const char *expr,
+                                const char *what, icg_cal_expr *ref, icg_error *err);
+/* An expression evaluated on its own (a segment count). */
+icg_status icg_gen_cal_compile(icg_gen_cal *g, const char *text, const char *what, icg_cal_expr *e,
+                               icg_error *err);
+/* Resolves every name and makes the evaluation state. */
+icg_status icg_gen_cal_finalize(icg_gen_cal *g, icg_error *err);
+/* Value of e (a function reference at argv, or an expression): an error
+ * when it is not finite or hit a domain error. */
+icg_status icg_gen_cal_value(icg_gen_cal *g, icg_cal_expr e, const double *argv, int argc, const char *what,
+                             double *v, icg_error *err);
+/* A count, Radiance's (int)(value + .5), from 1 to max. */
+icg_status icg_gen_cal_count(icg_gen_cal *g, icg_cal_expr e, const char *what, const char *word, long max,
+                             long *n, icg_error *err);
+
 /* The generators; argv[0] is the generator's name.  Each appends to out and
  * may leave partial text on error (icg_gen_run trims it). */
 typedef icg_status (*icg_gen_fn)(int argc, const char *const *argv, const char *dir, icg_gen_text *out,
@@ -52,6 +85,10 @@ icg_status icg_gen_gensky(int argc, const char *const *argv, const char *dir, ic
                           icg_error *err);
 icg_status icg_gen_gendaylit(int argc, const char *const *argv, const char *dir, icg_gen_text *out,
                              icg_error *err);
+icg_status icg_gen_genrev(int argc, const char *const *argv, const char *dir, icg_gen_text *out,
+                          icg_error *err);
+icg_status icg_gen_genworm(int argc, const char *const *argv, const char *dir, icg_gen_text *out,
+                           icg_error *err);
 
 /* ---- solar position (sun.c), Radiance's formulas with the site passed in --- */
 typedef struct {

@@ -242,7 +242,7 @@ static icg_status run_stage(const pipeline *p, int k, const icg_xform *xf, icg_e
         return run_program(p, st, xf, err);
     return icg_error_set(err, ICG_ERR_INPUT,
                          "%s:%d: inline command '!%s' is not built into icgrid (built in: xform, genbox, genprism, "
-                         "genblinds, gensky, gendaylit); "
+                         "genblinds, gensky, gendaylit, genrev, genworm, gensurf); "
                          "icgrid never runs a shell, and runs other programs only with --allow-commands",
                          p->file, p->line, name);
 }
