@@ -2,6 +2,7 @@
  * output buffer, and the argument readers every generator uses. */
 #include "gen/gen_internal.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -17,7 +18,7 @@ static const struct {
 } generators[] = {
     {"genbox", icg_gen_genbox},       {"genprism", icg_gen_genprism}, {"genblinds", icg_gen_genblinds},
     {"gensky", icg_gen_gensky},       {"gendaylit", icg_gen_gendaylit}, {"genrev", icg_gen_genrev},
-    {"genworm", icg_gen_genworm},
+    {"genworm", icg_gen_genworm},     {"gensurf", icg_gen_gensurf},
 };
 
 /* The generator's name without a directory ("/usr/bin/genbox" -> "genbox"),
@@ -119,11 +120,45 @@ icg_status icg_gen_printf(icg_gen_text *out, icg_error *err, const char *fmt, ..
     return ICG_OK;
 }
 
+/* One word of the header, quoted as Radiance quotes it (an empty word or one
+ * with blanks in "", one holding a " after its start in '', one holding a '
+ * in ""); a line break becomes a blank, so the comment stays one line. */
+static icg_status header_word(icg_gen_text *out, const char *w, icg_error *err)
+{
+    bool space = !*w;
+    char quote = 0;
+    for (const char *c = w; *c; c++) {
+        if (isspace((unsigned char)*c))
+            space = true;
+        else if (c > w && *c == '"' && c[1])
+            quote = '\'';
+        else if (c > w && *c == '\'' && c[1])
+            quote = '"';
+    }
+    if ((space || quote) && !quote)
+        quote = '"';
+    icg_status st = quote ? icg_gen_printf(out, err, "%c", quote) : ICG_OK;
+    for (const char *c = w; *c && !st; c++) {
+        size_t n = strcspn(c, "\n\r");
+        if (n)
+            st = icg_gen_printf(out, err, "%.*s", (int)n, c);
+        c += n;
+        if (!*c)
+            break;
+        if (!st)
+            st = icg_gen_printf(out, err, " ");
+    }
+    return st || !quote ? st : icg_gen_printf(out, err, "%c", quote);
+}
+
 icg_status icg_gen_print_command(icg_gen_text *out, int argc, const char *const *argv, icg_error *err)
 {
     icg_status st = icg_gen_printf(out, err, "#");
-    for (int i = 0; i < argc && !st; i++)
-        st = icg_gen_printf(out, err, " %s", i == 0 ? base_name(argv[0]) : argv[i]);
+    for (int i = 0; i < argc && !st; i++) {
+        st = icg_gen_printf(out, err, " ");
+        if (!st)
+            st = header_word(out, i == 0 ? base_name(argv[0]) : argv[i], err);
+    }
     return st ? st : icg_gen_printf(out, err, "\n");
 }
 

@@ -89,6 +89,8 @@ icg_status icg_gen_genrev(int argc, const char *const *argv, const char *dir, ic
                           icg_error *err);
 icg_status icg_gen_genworm(int argc, const char *const *argv, const char *dir, icg_gen_text *out,
                            icg_error *err);
+icg_status icg_gen_gensurf(int argc, const char *const *argv, const char *dir, icg_gen_text *out,
+                           icg_error *err);
 
 /* ---- solar position (sun.c), Radiance's formulas with the site passed in --- */
 typedef struct {

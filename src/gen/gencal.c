@@ -132,7 +132,7 @@ icg_status icg_gen_cal_value(icg_gen_cal *g, icg_cal_expr e, const double *argv,
         if (!isfinite(*v))
             return icg_error_set(err, ICG_ERR_INPUT, "%s: %s is %g%s, not a finite number", g->prog, what, *v, at);
         return icg_error_set(err, ICG_ERR_INPUT,
-                             "%s: evaluating %s%s hit a domain error, a division by zero, a missing argument "
+                             "%s: evaluating %s%s hit a domain or range error, a division by zero, a missing argument "
                              "or too deep a recursion",
                              g->prog, what, at);
     }

@@ -48,14 +48,18 @@ static icg_status at(profile *p, double t, double *z, double *r, icg_error *err)
 /* One line of the Phong texfunc: slope and intercept of a normal component
  * along z or r, or the constant component of a piece that only goes one way. */
 static icg_status phong_line(bool varies, double next, double last, double x, double lastx, int sign,
-                             icg_gen_text *out, icg_error *err)
+                             const char *name, long i, icg_gen_text *out, icg_error *err)
 {
     if (!varies)
         return icg_gen_printf(out, err, "\t0\t%d\n", sign);
     double m = (next - last) / (x - lastx);
     double v[2] = {m, last - m * lastx};
-    icg_status st = icg_gen_finite(PROG, v, 2, err);
-    return st ? st : icg_gen_printf(out, err, "\t%18.12g\t%18.12g\n", v[0], v[1]);
+    if (!isfinite(v[0]) || !isfinite(v[1]))
+        return icg_error_set(err, ICG_ERR_INPUT,
+                             PROG ": -s cannot smooth %s.%ld: a neighbouring piece of the profile has no length, "
+                             "so its normal is undefined (Radiance would print nan)",
+                             name, i);
+    return icg_gen_printf(out, err, "\t%18.12g\t%18.12g\n", v[0], v[1]);
 }
 
 static icg_status revolve(profile *p, const char *const *argv, long nseg, bool smooth, icg_gen_text *out,
@@ -91,9 +95,9 @@ static icg_status revolve(profile *p, const char *const *argv, long nseg, bool s
         if (orient && smooth) {
             st = icg_gen_printf(out, err, "\n%s texfunc Phong\n4 rev_dx rev_dy rev_dz rev.cal\n0\n4\n", mat);
             if (!st)
-                st = phong_line(orient & (UP | DOWN), nextnz, lastnz, z, lastz, orient & IN ? 1 : -1, out, err);
+                st = phong_line(orient & (UP | DOWN), nextnz, lastnz, z, lastz, orient & IN ? 1 : -1, name, i, out, err);
             if (!st)
-                st = phong_line(orient & (OUT | IN), nextnr, lastnr, r, lastr, orient & UP ? 1 : -1, out, err);
+                st = phong_line(orient & (OUT | IN), nextnr, lastnr, r, lastr, orient & UP ? 1 : -1, name, i, out, err);
         }
         if (!orient || st) {
             /* a piece of no extent: nothing */

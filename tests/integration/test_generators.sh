@@ -2,8 +2,9 @@
 # timeout: 300
 # icgrid's built-in scene generators (src/gen) against Radiance 6.0's
 # programs of the same names (pyradiance): for each of genbox, genprism,
-# genblinds, gensky and gendaylit a set of argument lists covering every
-# option, several dates, times and places for the skies, run through both;
+# genblinds, gensky, gendaylit, genrev, genworm and gensurf a set of argument
+# lists covering every option, several dates, times and places for the
+# skies, expressions, function files and data files, run through both;
 # build/tools/radcmp compares the scene texts primitive by primitive (names
 # and integers equal, reals within 1e-6).  Then bad arguments: exit status 2
 # and a message naming the generator.  Prints a table; exits 1 on any
@@ -25,9 +26,44 @@ tmp=$(mktemp -d "${TMPDIR:-/tmp}/icgrid-generators.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
 printf '0 0\n2 0\n2 1\n1 1.5\n0 1\n' >"$tmp/outline.pts"
 printf '0 0  3 0\n3 2\n# the rest is no number\n9 9\n' >"$tmp/partial.pts"
+# function files for -f, and gensurf's data files
+cat >"$tmp/profile.cal" <<'CAL'
+{ a vase: height and radius of t }
+vz(t) = 2*t;
+vr(t) = .4 + .25*sin(3*PI*t) + .1*t;
+segs = 24;
+CAL
+cat >"$tmp/helix.cal" <<'CAL'
+turns = 3;
+hx(t) = cos(2*PI*turns*t);
+hy(t) = sin(2*PI*turns*t);
+CAL
+cat >"$tmp/wave.cal" <<'CAL'
+amp = .2;
+wave(s,t) = amp*sin(2*PI*s)*cos(PI*t);
+valid(s,t) = .26 - (s-.5)*(s-.5) - (t-.5)*(t-.5);
+CAL
+python3 - "$tmp" <<'PY'
+import math, sys
+d = sys.argv[1]
+with open(d + "/height.dat", "w") as f:  # 5 x 4 heights: m = 4, n = 3 with the border
+    for j in range(4):
+        f.write(" ".join("%.6g" % (math.sin(.7 * i) + math.cos(.4 * j)) for i in range(5)) + "\n")
+with open(d + "/centres.dat", "w") as f:  # 4 x 3 heights: m = 4, n = 3 at the cell centres
+    for j in range(3):
+        f.write(" ".join("%.6g" % (.1 * i * j + .05 * i * i) for i in range(4)) + "\n")
+with open(d + "/points.dat", "w") as f:  # 3 x 4 x y z triplets: m = 2, n = 3
+    for j in range(4):
+        for i in range(3):
+            f.write("%.6g %.6g %.6g\n" % (i + .1 * j, 1.5 * j, .2 * i * i - .1 * j))
+with open(d + "/short.dat", "w") as f:
+    f.write("1 2 3 4 5\n")
+with open(d + "/garbled.dat", "w") as f:
+    f.write("1 2 x3 4\n")
+PY
 
-# one argument list a line: generator and its arguments (file names are
-# relative to $tmp, where both programs look for them)
+# one argument list a line: generator and its arguments, quoted as in a
+# shell (file names are relative to $tmp, where both programs look for them)
 cases=$(cat <<'CASES'
 genbox wall_mat end_wall .2 5.2 3.2
 genbox m box 1 2 3 -i
@@ -105,6 +141,45 @@ gendaylit -ang -3 20 -L 0 0 -O 2
 gendaylit -ang 30 10 -P 20 0.9
 gendaylit -ang 30 10 -L 140000 3000
 gendaylit -ang 50 0 -G 500 100 -t 3 -b 20 -R 5
+genrev striped torus "sin(2*PI*t)" "2+cos(2*PI*t)" 32 -s
+genrev striped torus "sin(2*PI*t)" "2+cos(2*PI*t)" 32
+genrev m cyl t 1 4
+genrev m pipe "1-t" ".5" 3 -s
+genrev m disc 0 "1-t" 5
+genrev m disc 0 "1-t" 5 -s
+genrev m tub "t*(1-t)" "t" "2*4" -s
+genrev m bowl "-cos(PI*t/2)" "sin(PI*t/2)" 12
+genrev m spline "bezier(0,1,1,0,t)" "hermite(.2,1,2,0,t)" 10 -e "k = 3" -s
+genrev m curve "bspline(0,1,2,3,t)" "k*(1.1-t)" 6 -e "k = .5;"
+genrev m vase "vz(t)" "vr(t)" segs -f profile.cal
+genrev m vase "vz(t)" "vr(t)" segs -f profile.cal -s
+genrev m flat "if(t-.5, 1, t)" "1" 6
+genrev m step "if(t-.5, 1, t)" "1+if(t-.5, t-.5, 0)" 6 -s
+genworm m w t 0 0 .1 2
+genworm m w "cos(t)" "sin(t)" t ".1+t*t" 7
+genworm m helix "hx(t)" "hy(t)" "t" ".05" 30 -f helix.cal
+genworm m horn "hx(t)" "hy(t)" "2*t" ".02+.2*t" 20 -f helix.cal -e "turns = 1.5"
+genworm m w "bspline(0,1,2,3,t)" 0 0 ".1*t" 6
+genworm m w "t" "t*t" "0" "r(t)" "n*2" -e "r(t) = .3*(1-t)+.01; n = 5"
+genworm m w "sin(2*PI*t)" "cos(2*PI*t)" "t" ".1" 16
+genworm m w "2*t" "0" "0" "if(.5-t, .2, .4)" 8
+genworm m w "t" "0" "0" ".3-.2*t" 1
+gensurf m s s t 0 1 1
+gensurf m s s t 0 1 1 -s
+gensurf m s s t 0 1 1 -i
+gensurf m s "s" "t" "s*s+t*t" 4 3
+gensurf m tor "cos(2*PI*s)*(1+.3*cos(2*PI*t))" "sin(2*PI*s)*(1+.3*cos(2*PI*t))" ".3*sin(2*PI*t)" 8 6 -s
+gensurf m s "s" "t" "sin(PI*s)*t" 5 4 -s -i
+gensurf m s "s" "t" "0" 6 6 -e "valid(s,t)=.3-(s-.5)^2-(t-.5)^2"
+gensurf m s "s" "t" "(s-.5)^2" 6 6 -e "valid(s,t)=.3-(s-.5)^2-(t-.5)^2" -s
+gensurf m s "s" "t" "wave(s,t)" "2*4" 6 -f wave.cal
+gensurf m s "s" "t" "wave(s,t)" 8 6 -f wave.cal -e "amp = .5" -s -i
+gensurf m s "s*4" "t*3" height.dat 4 3
+gensurf m s "s" "t" height.dat 4 3 -s
+gensurf m s "s" "t" centres.dat 4 3
+gensurf m s "s" "t" centres.dat 4 3 -s
+gensurf m s points.dat points.dat points.dat 2 3
+gensurf m s points.dat points.dat points.dat 2 3 -s -i
 CASES
 )
 
@@ -149,19 +224,50 @@ gendaylit: time interval negative|gendaylit 3 21 12 -W 100 100 -i -5
 gendaylit: option -W needs a value|gendaylit 3 21 12 -W 100
 gendaylit: unknown option|gendaylit 3 21 12 -W 100 100 -z
 gendaylit: the altitude must be a finite number|gendaylit -ang inf 0 -P 2 .2
+genrev: needs|genrev m n t 1
+genrev: unknown option|genrev m n t 1 4 -o
+genrev: option -e needs a value|genrev m n t 1 4 -e
+genrev: z(t):1: expected|genrev m n "sin(t" 1 4
+genrev: undefined function 'foo' called at z(t):1|genrev m n "foo(t)" 1 4
+genrev: cannot find function file 'nothere.cal'|genrev m n t 1 4 -f nothere.cal
+genrev: -e (argument 7):1: expected|genrev m n t 1 4 -e "a = ;"
+genrev: the number of segments '0' is 0|genrev m n t 1 0
+genrev: the number of segments|genrev m n t 1 1e9
+genrev: evaluating r(t) at t = 0 hit a domain|genrev m n t "sqrt(t-2)" 4
+genrev: evaluating z(t) at t = 0 hit|genrev m n "1/t" 1 4
+genrev: -s cannot smooth flat.4|genrev m flat "if(t-.5, 1, t)" "1" 6 -s
+genrev: evaluating r(t) at t = 0.75|genrev m n t "exp(1000*t)" 4
+genworm: needs|genworm m w t 0 0 .1
+genworm: unknown option|genworm m w t 0 0 .1 4 -s
+genworm: y(t):1: unexpected|genworm m w t "0)" 0 .1 4
+genworm: undefined name 'k'|genworm m w t 0 0 k 4
+genworm: the number of segments|genworm m w t 0 0 .1 "-3"
+genworm: the cone w.c1 joins two points at the same place|genworm m w 0 0 0 t 4
+gensurf: needs|gensurf m s s t 0 1
+gensurf: -o writes a Wavefront|gensurf m s s t 0 1 1 -o
+gensurf: unknown option|gensurf m s s t 0 1 1 -q
+gensurf: data from the standard input|gensurf m s s t - 2 2
+gensurf: short.dat: bad number of data points|gensurf m s s t short.dat 2 2
+gensurf: garbled.dat: garbled data value: x3|gensurf m s s t garbled.dat 1 1
+gensurf: z(s,t):1: expected|gensurf m s s t "s+*t" 2 2
+gensurf: undefined name 'u'|gensurf m s s t u 2 2
+gensurf: m '0' is 0|gensurf m s s t 0 0 2
+gensurf: 1000 by 1000 is more than 500000 quadrilaterals|gensurf m s s t 0 1000 1000
+gensurf: evaluating x(s,t) at s = 0, t = 0|gensurf m s "log(s-1)" t 0 2 2
 xform: not a generator icgrid has built in|xform -t 1 0 0 scene.rad
 CASES
 )
 
 declare -A total same
-gens=(genbox genprism genblinds gensky gendaylit)
+gens=(genbox genprism genblinds gensky gendaylit genrev genworm gensurf)
+set -f # the argument lists hold '*' in expressions: no file name expansion
 for g in "${gens[@]}"; do total[$g]=0 same[$g]=0; done
 failed=0
 n=0
 while read -r gen args; do
     [[ -n $gen ]] || continue
     n=$((n + 1))
-    read -ra argv <<<"$args"
+    eval "argv=($args)"
     total[$gen]=$((total[$gen] + 1))
     if ! (cd "$tmp" && "$gen" "${argv[@]}") >"$tmp/radiance.rad" 2>"$tmp/radiance.err"; then
         echo "FAIL $gen $args: Radiance's $gen failed: $(head -c 300 "$tmp/radiance.err")"
@@ -174,6 +280,7 @@ while read -r gen args; do
         continue
     fi
     if diff_line=$("$TOOLS/radcmp" "$tmp/radiance.rad" "$tmp/icgrid.rad"); then
+        [[ -n ${IDENTICAL_LOG:-} ]] && { cmp -s "$tmp/radiance.rad" "$tmp/icgrid.rad" && echo "identical $gen $args" || echo "within $gen $args"; } >>"$IDENTICAL_LOG"
         same[$gen]=$((same[$gen] + 1))
         [[ ${VERBOSE:-0} == 1 ]] && echo "ok   $gen $args ($diff_line)"
     else
@@ -186,7 +293,7 @@ declare -A bad_total bad_ok
 for g in "${gens[@]}" xform; do bad_total[$g]=0 bad_ok[$g]=0; done
 while IFS='|' read -r want cmd; do
     [[ -n $cmd ]] || continue
-    read -ra argv <<<"$cmd"
+    eval "argv=($cmd)"
     g=${argv[0]}
     bad_total[$g]=$((bad_total[$g] + 1))
     status=0
