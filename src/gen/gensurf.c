@@ -22,7 +22,7 @@
 #include "base/number.h"
 
 #define PROG "gensurf"
-#define MAX_CELLS 500000L /* m x n: at most 1,000,000 triangles */
+#define MAX_CELLS 250000L /* m x n: at most 500,000 triangles (about 250 MB of text with -s) */
 #define TINY 1e-6         /* Radiance's FTINY */
 
 static icg_status usage(const char *msg, const char *word, icg_error *err)

@@ -116,9 +116,11 @@ static icg_status xform_copy(const icg_command_stage *st, const xform_options *o
         return icg_error_prefix(err, "%s: xform: ", where);
     *file_first = o->transform_first + first;
     char local[ICG_XFORM_NAME_MAX];
-    if (o->array_at >= 0 && o->prefix[0])
-        snprintf(local, sizeof local, "%s.%ld", o->prefix, copy);
-    else if (o->array_at >= 0)
+    if (o->array_at >= 0 && o->prefix[0]) {
+        if (snprintf(local, sizeof local, "%s.%ld", o->prefix, copy) >= (int)sizeof local)
+            return icg_error_set(err, ICG_ERR_INPUT, "%s: xform: the name '%s.%ld' is longer than %d characters",
+                                 where, o->prefix, copy, ICG_XFORM_NAME_MAX - 1);
+    } else if (o->array_at >= 0)
         snprintf(local, sizeof local, "a%ld", copy);
     else
         snprintf(local, sizeof local, "%s", o->prefix);

@@ -462,6 +462,31 @@ static icg_status add_alias(icg_scene *s, const where *w, const char *modifier, 
     return icg_scene_add_material(s, &m, err);
 }
 
+/* `mat texfunc Phong` then `Phong polygon ...`: a pattern or texture whose
+ * modifier is a material, as genrev -s and gensurf -s write them.  Radiance
+ * applies it to the surfaces it modifies and then shades them with the
+ * material (and the material's own patterns), so it becomes a pattern ahead
+ * of the material's chain and a copy of the material under its name that
+ * starts the chain there. */
+static icg_status add_pattern_before_material(icg_scene *s, const where *w, const char *type, int material,
+                                              int nstr, const char *const *strs, int nint, int nreal,
+                                              const double *reals, const char *dir, const icg_xform *xf,
+                                              icg_error *err)
+{
+    if (strlen(w->name) >= sizeof s->patterns[0].name || strlen(w->name) >= sizeof s->materials[0].name)
+        return bad(err, w, "pattern name longer than 63 characters");
+    if (nint)
+        return bad(err, w, "takes no integer arguments");
+    icg_status st = icg_pattern_parse(s, type, w->name, s->materials[material].pattern, nstr, strs, nreal, reals,
+                                      w->file, w->line, dir, xf, err);
+    if (st)
+        return st;
+    icg_material m = s->materials[material];
+    snprintf(m.name, sizeof m.name, "%s", w->name);
+    m.pattern = s->pattern_count - 1;
+    return icg_scene_add_material(s, &m, err);
+}
+
 icg_status icg_primitive_add(icg_scene *s, const char *modifier, const char *type, const char *name,
                              int nstr, const char *const *strs, int nint, int nreal,
                              const double *reals, const char *file, int line, const char *dir,
@@ -481,6 +506,8 @@ icg_status icg_primitive_add(icg_scene *s, const char *modifier, const char *typ
     int material = is_void ? -1 : icg_scene_find_material(s, modifier);
     bool modifies = is_one_of(type, material_types) || icg_pattern_type_known(type);
     int pattern = is_void || !modifies ? -1 : icg_scene_find_pattern(s, modifier);
+    if (icg_pattern_type_known(type) && material >= 0 && pattern < 0)
+        return add_pattern_before_material(s, &w, type, material, nstr, strs, nint, nreal, reals, dir, xf, err);
     if (modifies && !is_void && pattern < 0)
         return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "%s '%s'", WHERE_ARGS(&w),
                              material >= 0 ? "the modifier of a material or pattern must be a pattern or texture, "

@@ -252,7 +252,7 @@ gensurf: garbled.dat: garbled data value: x3|gensurf m s s t garbled.dat 1 1
 gensurf: z(s,t):1: expected|gensurf m s s t "s+*t" 2 2
 gensurf: undefined name 'u'|gensurf m s s t u 2 2
 gensurf: m '0' is 0|gensurf m s s t 0 0 2
-gensurf: 1000 by 1000 is more than 500000 quadrilaterals|gensurf m s s t 0 1000 1000
+gensurf: 1000 by 1000 is more than 250000 quadrilaterals|gensurf m s s t 0 1000 1000
 gensurf: evaluating x(s,t) at s = 0, t = 0|gensurf m s "log(s-1)" t 0 2 2
 xform: not a generator icgrid has built in|xform -t 1 0 0 scene.rad
 CASES

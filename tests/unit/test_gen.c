@@ -559,7 +559,7 @@ static void function_generators_refuse_bad_expressions_with_the_place(void **sta
         {"genworm m w t 0 0 .1 4 -x", "genworm: unknown option"},
         {"gensurf m s s t 0 1 1 -o", "gensurf: -o writes a Wavefront"},
         {"gensurf m s s t - 1 1", "standard input"},
-        {"gensurf m s s t 0 100000 100000", "more than 500000"},
+        {"gensurf m s s t 0 100000 100000", "more than 250000"},
         {"gensurf m s s t 1/(s-t) 2 2", "gensurf: evaluating z(s,t) at s = 0, t = 0"},
     };
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {

@@ -2,6 +2,10 @@
  * built-ins, xform's options in full, quoted words, alias, and programs run
  * only with --allow-commands (never through a shell). */
 #include <math.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -162,6 +166,49 @@ static void alias_names_a_copy_of_a_material(void **state)
     expect_error("void alias a nosuch\n", false, "alias of 'nosuch', which is not a material defined before it");
 }
 
+/* RAYPATH set to pyradiance's lib/ (rayinit.cal, rev.cal, surf.cal); false without it. */
+static bool use_radiance_lib(void)
+{
+    char pkg[900] = "";
+    FILE *p = popen("python3 -c 'import os,pyradiance;print(os.path.dirname(pyradiance.__file__))' 2>/dev/null", "r");
+    if (!p)
+        return false;
+    if (!fgets(pkg, sizeof pkg, p))
+        pkg[0] = '\0';
+    pclose(p);
+    pkg[strcspn(pkg, "\n")] = '\0';
+    if (!pkg[0])
+        return false;
+    char lib[1024];
+    snprintf(lib, sizeof lib, ".:%s/lib", pkg);
+    setenv("RAYPATH", lib, 1);
+    return true;
+}
+
+static void genrev_smoothed_texture_ahead_of_its_material_is_read_as_radiance_does(void **state)
+{
+    (void)state;
+    if (!use_radiance_lib())
+        skip();
+    /* Radiance's test suite: each piece is modified by a texfunc Phong whose
+       modifier is the material, so it is shaded by striped with the texture */
+    icg_scene *s = load_ok("void plastic striped 0 0 5 .6 .3 .2 0 0\n"
+                           "!genrev striped torus \"sin(2*PI*t)\" \"2+cos(2*PI*t)\" 32 -s"
+                           " | xform -ry 52 -s .2 -t -4 2.5 1.5\n");
+    assert_int_equal(icg_scene_quadric_count(s), 32);
+    int first = s->quadrics[0].material, last = s->quadrics[31].material;
+    assert_true(first != last); /* a texture of its own for every piece */
+    for (int k = 0; k < 32; k++) {
+        const icg_material *m = &s->materials[s->quadrics[k].material];
+        assert_string_equal(m->name, "Phong");
+        assert_float_equal(m->color[0], 0.6, 1e-6); /* striped's reflectance */
+        assert_true(m->pattern >= 0);
+        assert_string_equal(s->patterns[m->pattern].name, "Phong");
+        assert_int_equal(s->patterns[m->pattern].modifier, -1); /* striped's own chain: none */
+    }
+    icg_scene_free(s);
+}
+
 static void shell_syntax_is_refused_and_no_program_runs_unless_allowed(void **state)
 {
     (void)state;
@@ -194,6 +241,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(a_generator_piped_into_xform_is_transformed_by_it),
+        cmocka_unit_test(genrev_smoothed_texture_ahead_of_its_material_is_read_as_radiance_does),
         cmocka_unit_test(later_stages_apply_after_earlier_ones),
         cmocka_unit_test(xform_array_makes_copies_repeating_the_block_after_it),
         cmocka_unit_test(xform_i_repeats_a_block_of_options),
