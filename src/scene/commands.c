@@ -115,10 +115,12 @@ static icg_status xform_copy(const icg_command_stage *st, const xform_options *o
     if (icg_xform_parse(args, n, parent, out, &first, err))
         return icg_error_prefix(err, "%s: xform: ", where);
     *file_first = o->transform_first + first;
-    char local[ICG_XFORM_NAME_MAX + 32]; /* the prefix and a copy's number */
-    if (o->array_at >= 0 && o->prefix[0])
-        snprintf(local, sizeof local, "%s.%ld", o->prefix, copy);
-    else if (o->array_at >= 0)
+    char local[ICG_XFORM_NAME_MAX];
+    if (o->array_at >= 0 && o->prefix[0]) {
+        if (snprintf(local, sizeof local, "%s.%ld", o->prefix, copy) >= (int)sizeof local)
+            return icg_error_set(err, ICG_ERR_INPUT, "%s: xform: the name '%s.%ld' is longer than %d characters",
+                                 where, o->prefix, copy, ICG_XFORM_NAME_MAX - 1);
+    } else if (o->array_at >= 0)
         snprintf(local, sizeof local, "a%ld", copy);
     else
         snprintf(local, sizeof local, "%s", o->prefix);
@@ -242,7 +244,7 @@ static icg_status run_stage(const pipeline *p, int k, const icg_xform *xf, icg_e
         return run_program(p, st, xf, err);
     return icg_error_set(err, ICG_ERR_INPUT,
                          "%s:%d: inline command '!%s' is not built into icgrid (built in: xform, genbox, genprism, "
-                         "genblinds, gensky, gendaylit); "
+                         "genblinds, gensky, gendaylit, genrev, genworm, gensurf); "
                          "icgrid never runs a shell, and runs other programs only with --allow-commands",
                          p->file, p->line, name);
 }
