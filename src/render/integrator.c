@@ -427,6 +427,18 @@ static bool emitter_seen(const icg_material *m, const float dir[3], const icg_hi
     return hit->light < 0;
 }
 
+/* A normal tilted by textures' perturbation (Radiance's raynormal). */
+static void perturb(float normal[3], const float pert[3])
+{
+    if (pert[0] == 0 && pert[1] == 0 && pert[2] == 0)
+        return;
+    float n[3] = {normal[0] + pert[0], normal[1] + pert[1], normal[2] + pert[2]};
+    float len = sqrtf(dot3(n, n));
+    if (len > 1e-6f)
+        for (int k = 0; k < 3; k++)
+            normal[k] = n[k] / len;
+}
+
 /* The material as its patterns make it at this hit (Radiance's raytexture
  * and pcol): its colour and emission scaled, the normal tilted by textures
  * (before the surface is turned to face the ray, as Radiance does). */
@@ -434,7 +446,7 @@ static const icg_material *apply_patterns(const icg_integrator *in, icg_path *pa
                                           const float dir[3], const icg_hit *hit, icg_material *patterned,
                                           float normal[3])
 {
-    icg_pattern_ray pr = {.dist = hit->t};
+    icg_pattern_ray pr = {.dist = hit->t, .uv = {hit->uv[0], hit->uv[1]}};
     memcpy(pr.pos, hit->pos, sizeof pr.pos);
     memcpy(pr.dir, dir, sizeof pr.dir);
     memcpy(pr.normal, hit->shading_normal, sizeof pr.normal);
@@ -445,29 +457,37 @@ static const icg_material *apply_patterns(const icg_integrator *in, icg_path *pa
         patterned->color[k] *= tint[k];
         patterned->emission[k] *= tint[k];
     }
-    if (pert[0] != 0 || pert[1] != 0 || pert[2] != 0) {
-        float n[3] = {normal[0] + pert[0], normal[1] + pert[1], normal[2] + pert[2]};
-        float len = sqrtf(dot3(n, n));
-        if (len > 1e-6f)
-            for (int k = 0; k < 3; k++)
-                normal[k] = n[k] / len;
-    }
+    perturb(normal, pert);
     return patterned;
 }
 
-static void shade(const icg_integrator *in, icg_path *path, const float dir[3], const icg_hit *hit,
-                  const ray_state *st, float out[3]);
+static void shade_with(const icg_integrator *in, icg_path *path, const float dir[3], const icg_hit *hit,
+                       const ray_state *st, const float *tint, float out[3]);
 
 /* Radiance's raymixture: the hit shaded as each material, weighed by the
  * coefficient (a side of weight 0 is not shaded; void lets the ray go on). */
 static void shade_mixture(const icg_integrator *in, icg_path *path, const float dir[3], const icg_hit *hit,
-                          const icg_material *m, const ray_state *st, float out[3])
+                          const icg_material *m, const ray_state *st, const float *tint_in, float out[3])
 {
-    icg_pattern_ray pr = {.dist = hit->t};
+    icg_pattern_ray pr = {.dist = hit->t, .uv = {hit->uv[0], hit->uv[1]}};
     memcpy(pr.pos, hit->pos, sizeof pr.pos);
     memcpy(pr.dir, dir, sizeof pr.dir);
     memcpy(pr.normal, hit->shading_normal, sizeof pr.normal);
     double coef = icg_scene_mixture_coefficient(in->scene, m, &pr, path->cal);
+    /* what modifies the mixture (a genrev -s surface's Phong texture) is
+     * passed to both sides, as Radiance copies the ray's pattern and
+     * perturbation to each: the normal through the hit, the colour along */
+    icg_hit base = *hit;
+    float tint[3] = {1, 1, 1};
+    if (tint_in)
+        memcpy(tint, tint_in, sizeof tint);
+    if (m->pattern >= 0) {
+        float t[3] = {1, 1, 1}, pert[3] = {0, 0, 0};
+        icg_scene_pattern_apply(in->scene, m->pattern, &pr, path->cal, t, pert);
+        perturb(base.shading_normal, pert);
+        for (int k = 0; k < 3; k++)
+            tint[k] *= t[k];
+    }
     for (int side = 0; side < 2; side++) {
         float w = (float)(side == 0 ? coef : 1 - coef), part[3] = {0, 0, 0};
         if (!(w > 1e-6f))
@@ -480,9 +500,9 @@ static void shade_mixture(const icg_integrator *in, icg_path *path, const float 
                 beyond[k] = hit->pos[k] + in->offset * dir[k];
             trace(in, path, beyond, dir, &child, part, NULL);
         } else {
-            icg_hit h = *hit;
+            icg_hit h = base;
             h.material = m->mix[side];
-            shade(in, path, dir, &h, &child, part);
+            shade_with(in, path, dir, &h, &child, tint, part);
         }
         for (int k = 0; k < 3; k++)
             out[k] += w * part[k];
@@ -492,10 +512,17 @@ static void shade_mixture(const icg_integrator *in, icg_path *path, const float 
 static void shade(const icg_integrator *in, icg_path *path, const float dir[3], const icg_hit *hit,
                   const ray_state *st, float out[3])
 {
+    shade_with(in, path, dir, hit, st, NULL, out);
+}
+
+/* tint: what patterns of a mixture around the material make of its colour (NULL: nothing). */
+static void shade_with(const icg_integrator *in, icg_path *path, const float dir[3], const icg_hit *hit,
+                       const ray_state *st, const float *tint, float out[3])
+{
     const icg_material *m = &in->materials[hit->material];
     out[0] = out[1] = out[2] = 0;
     if (m->type == ICG_MAT_MIXTURE) {
-        shade_mixture(in, path, dir, hit, m, st, out);
+        shade_mixture(in, path, dir, hit, m, st, tint, out);
         return;
     }
     if (m->type == ICG_MAT_MIRROR && m->mirror_alternate) {
@@ -542,6 +569,15 @@ static void shade(const icg_integrator *in, icg_path *path, const float dir[3], 
     memcpy(normal, hit->shading_normal, sizeof normal);
     if (m->pattern >= 0)
         m = apply_patterns(in, path, m, dir, hit, &patterned, normal);
+    if (tint && (tint[0] != 1 || tint[1] != 1 || tint[2] != 1)) {
+        if (m != &patterned)
+            patterned = *m;
+        for (int k = 0; k < 3; k++) {
+            patterned.color[k] *= tint[k];
+            patterned.emission[k] *= tint[k];
+        }
+        m = &patterned;
+    }
     if (emitter_seen(m, dir, hit, st))
         memcpy(out, m->emission, 3 * sizeof(float));
     if (m->type == ICG_MAT_LIGHT || m->type == ICG_MAT_GLOW)

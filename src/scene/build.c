@@ -113,7 +113,12 @@ static void fill_hit(const icg_scene *s, const float org[3], const float dir[3],
     hit->geom_id = geom;
     hit->prim_id = prim;
     hit->flat = geom == s->triangle_geom && !s->triangle_smooth[prim];
+    hit->uv[0] = hit->uv[1] = 0;
     if (geom == s->triangle_geom) {
+        const uint32_t *tv = s->triangles + 3 * prim;
+        for (int k = 0; k < 2; k++)
+            hit->uv[k] = (1 - u - v) * s->vertex_uv[2 * tv[0] + k] + u * s->vertex_uv[2 * tv[1] + k] +
+                         v * s->vertex_uv[2 * tv[2] + k];
         icg_triangle_geometry(s, prim, hit->geo_normal, NULL);
         hit->material = s->triangle_material[prim];
         hit->light = s->triangle_light[prim];

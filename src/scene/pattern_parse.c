@@ -248,26 +248,14 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
     for (int k = 0; !st && syn->mixture && k < 2; k++)
         st = at < nstr ? copy_word(operand[k], sizeof operand[k], strs[at++], "a modifier's name", err)
                        : icg_error_set(err, ICG_ERR_INPUT, "needs the foreground and background modifiers first");
-    if (!st && syn->function)
-        st = at < nstr ? copy_word(p->func, sizeof p->func, strs[at++], "a function name", err)
-                       : icg_error_set(err, ICG_ERR_INPUT, "needs a function name as its first string argument");
-    if (syn->function && syn->data_files == 3 && !st) { /* colordata: one function for each of r, g, b */
-        for (int k = 0; k < 2 && !st; k++)
-            if (at >= nstr || strcmp(strs[at], strs[0]))
-                st = icg_error_set(err, ICG_ERR_INPUT, "colordata with different functions for red, green and "
-                                   "blue is not supported");
-            else
-                at++;
-    }
+    /* colordata and colorpict: a function for each of r, g, b; the others one */
+    p->func_count = !syn->function ? 0 : syn->kind == ICG_PATTERN_COLORDATA || syn->kind == ICG_PATTERN_COLORPICT ? 3 : 1;
+    for (int k = 0; !st && k < p->func_count; k++)
+        st = at < nstr ? copy_word(p->funcs[k], sizeof p->funcs[k], strs[at++], "a function name", err)
+                       : icg_error_set(err, ICG_ERR_INPUT, "needs %d function name%s first", p->func_count,
+                                       p->func_count > 1 ? "s" : "");
     if (!st && syn->mixture && modifier >= 0)
         st = icg_error_set(err, ICG_ERR_INPUT, "a mixture takes no modifier (Radiance: inappropriate modifier)");
-    if (syn->kind == ICG_PATTERN_COLORPICT && !st) { /* colorpict: rfunc gfunc bfunc */
-        if (nstr < 3 || strcmp(strs[0], "red") || strcmp(strs[1], "green") || strcmp(strs[2], "blue"))
-            st = icg_error_set(err, ICG_ERR_INPUT, "colorpict's functions must be 'red green blue' (others are "
-                               "not supported)");
-        at = 3;
-        p->func[0] = '\0';
-    }
     for (int k = 0; !st && k < syn->leading_exprs; k++) {
         if (at >= nstr)
             st = icg_error_set(err, ICG_ERR_INPUT, "needs %d expressions before the .cal file", syn->leading_exprs);

@@ -14,7 +14,8 @@
 
 struct icg_compiled_pattern {
     icg_cal_expr expr[ICG_PATTERN_MAX_EXPR];
-    icg_cal_expr func;      /* *data: the function of the interpolated value(s); -1 none */
+    icg_cal_expr func[3];   /* *data, *pict: the functions of the interpolated values */
+    bool func_of_three[3];  /* a function of r, g, b together (Radiance: when it takes 3 arguments) */
     icg_data *data[3];      /* brightdata: [0]; colordata and colorpict: r, g, b */
     icg_text *text;         /* text patterns */
 };
@@ -80,7 +81,6 @@ static icg_status compile_text(const icg_pattern *p, icg_compiled_pattern *c, ic
 static icg_status compile_one(icg_scene *s, const icg_pattern *p, icg_compiled_pattern *c, const char *dir,
                               icg_error *err)
 {
-    c->func = -1;
     if (p->type == ICG_PATTERN_TEXT || p->type == ICG_PATTERN_MIXTEXT)
         return compile_text(p, c, err);
     /* Radiance names a file's context after the file, without .cal */
@@ -96,8 +96,16 @@ static icg_status compile_one(icg_scene *s, const icg_pattern *p, icg_compiled_p
         st = icg_cal_load_file(s->cal, p->calfile, dir, err);
     for (int k = 0; !st && k < p->expr_count; k++)
         st = icg_cal_compile(s->cal, p->expr[k], p->origin, &c->expr[k], err);
-    if (!st && p->func[0])
-        st = icg_cal_compile(s->cal, p->func, p->origin, &c->func, err);
+    for (int k = 0; !st && k < p->func_count; k++) {
+        st = icg_cal_compile(s->cal, p->funcs[k], p->origin, &c->func[k], err);
+        /* Radiance's fundefined: the definition in the file's context, else the global one */
+        char qualified[300];
+        snprintf(qualified, sizeof qualified, "%s`%s", p->funcs[k], context);
+        int params = context[0] ? icg_cal_params(s->cal, qualified) : -1;
+        if (params < 0)
+            params = icg_cal_params(s->cal, p->funcs[k]);
+        c->func_of_three[k] = params >= 3;
+    }
     if (!st && (p->type == ICG_PATTERN_COLORPICT || p->type == ICG_PATTERN_MIXPICT))
         st = picture_data(p->files[0], c->data, err);
     else
@@ -172,7 +180,8 @@ static void set_channels(const icg_pattern *p, const icg_pattern_ray *r, double 
     ch[10] = rdot < -1 ? -1 : rdot > 1 ? 1 : rdot;
     ch[11] = sca;
     ch[24] = r->dist * sca;
-    ch[25] = ch[26] = 0;
+    ch[25] = r->uv[0];
+    ch[26] = r->uv[1];
 }
 
 /* A text's foreground or background, channel k: colortext gives three
@@ -203,14 +212,14 @@ static double coefficient(const icg_scene *s, int i, const icg_pattern_ray *r, i
         for (int k = 0; k < p->expr_count; k++)
             pt[k] = icg_cal_eval(s->cal, c->expr[k], state, &env);
         double d = icg_data_value(c->data[0], pt);
-        coef = icg_cal_call(s->cal, c->func, &d, 1, state, &env);
+        coef = icg_cal_call(s->cal, c->func[0], &d, 1, state, &env);
     } else if (p->type == ICG_PATTERN_MIXPICT) {
         pt[1] = icg_cal_eval(s->cal, c->expr[0], state, &env);
         pt[0] = icg_cal_eval(s->cal, c->expr[1], state, &env);
         double rgb[3];
         for (int k = 0; k < 3; k++)
             rgb[k] = icg_data_value(c->data[k], pt);
-        coef = icg_cal_call(s->cal, c->func, rgb, 3, state, &env);
+        coef = icg_cal_call(s->cal, c->func[0], rgb, 3, state, &env);
     }
     return isfinite(coef) ? fmin(1, fmax(0, coef)) : 0;
 }
@@ -271,21 +280,30 @@ static void apply_one(const icg_scene *s, int i, const icg_pattern_ray *r, icg_c
         for (int k = 0; k < 3; k++)
             v[k] = icg_cal_eval(s->cal, c->expr[k], state, &env);
         break;
-    case ICG_PATTERN_BRIGHTDATA:
-    case ICG_PATTERN_COLORDATA:
+    case ICG_PATTERN_BRIGHTDATA: {
         for (int k = 0; k < p->expr_count; k++)
             pt[k] = icg_cal_eval(s->cal, c->expr[k], state, &env);
-        for (int k = 0; k < 3; k++) {
-            double d = icg_data_value(c->data[p->type == ICG_PATTERN_BRIGHTDATA ? 0 : k], pt);
-            v[k] = icg_cal_call(s->cal, c->func, &d, 1, state, &env);
+        double d = icg_data_value(c->data[0], pt);
+        v[0] = v[1] = v[2] = icg_cal_call(s->cal, c->func[0], &d, 1, state, &env);
+        break;
+    }
+    case ICG_PATTERN_COLORDATA:
+    case ICG_PATTERN_COLORPICT: {
+        if (p->type == ICG_PATTERN_COLORDATA) {
+            for (int k = 0; k < p->expr_count; k++)
+                pt[k] = icg_cal_eval(s->cal, c->expr[k], state, &env);
+        } else {
+            pt[1] = icg_cal_eval(s->cal, c->expr[0], state, &env); /* u runs along the rows */
+            pt[0] = icg_cal_eval(s->cal, c->expr[1], state, &env);
         }
+        double rgb[3];
+        for (int k = 0; k < 3; k++)
+            rgb[k] = icg_data_value(c->data[k], pt);
+        for (int k = 0; k < 3; k++) /* each channel's function, of its own value or of all three */
+            v[k] = c->func_of_three[k] ? icg_cal_call(s->cal, c->func[k], rgb, 3, state, &env)
+                                       : icg_cal_call(s->cal, c->func[k], &rgb[k], 1, state, &env);
         break;
-    case ICG_PATTERN_COLORPICT:
-        pt[1] = icg_cal_eval(s->cal, c->expr[0], state, &env); /* u runs along the rows */
-        pt[0] = icg_cal_eval(s->cal, c->expr[1], state, &env);
-        for (int k = 0; k < 3; k++) /* rayinit's red, green, blue: what is below zero is zero */
-            v[k] = fmax(0, icg_data_value(c->data[k], pt));
-        break;
+    }
     case ICG_PATTERN_TEXFUNC: {
         double d[3];
         for (int k = 0; k < 3; k++)

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "base/number.h"
 #include "base/path.h"
@@ -397,6 +398,23 @@ static icg_status add_source(icg_scene *s, const where *w, int material, int nst
     return icg_scene_add_distant(s, &ds, err);
 }
 
+/* A file a primitive names: next to the scene file, else on RAYPATH (where
+ * Radiance looks for meshes and octrees). */
+static icg_status find_scene_file(const char *dir, const char *name, char *out, size_t size, icg_error *err)
+{
+    icg_status st = icg_path_join(dir, name, out, size, err);
+    if (st || access(out, R_OK) == 0 || name[0] == '/')
+        return st;
+    const char *raypath = getenv("RAYPATH");
+    for (const char *p = raypath ? raypath : ""; *p;) {
+        size_t n = strcspn(p, ":");
+        if (n > 0 && (size_t)snprintf(out, size, "%.*s/%s", (int)n, p, name) < size && access(out, R_OK) == 0)
+            return ICG_OK;
+        p += n + (p[n] == ':');
+    }
+    return icg_path_join(dir, name, out, size, err); /* not found: the reader says so, naming it */
+}
+
 static icg_status add_mesh(icg_scene *s, const where *w, int material, int nstr,
                            const char *const *strs, int nint, int nreal, const char *dir,
                            const icg_xform *xf, icg_error *err)
@@ -410,11 +428,31 @@ static icg_status add_mesh(icg_scene *s, const where *w, int material, int nstr,
     if (st)
         return icg_error_prefix(err, WHERE_FMT, WHERE_ARGS(w));
     char path[ICG_SCENE_PATH_MAX];
-    if ((st = icg_path_join(dir, strs[0], path, sizeof path, err)))
+    if ((st = find_scene_file(dir, strs[0], path, sizeof path, err)))
         return icg_error_prefix(err, WHERE_FMT, WHERE_ARGS(w));
-    if ((st = icg_mesh_load(s, path, &local, material, err)))
+    size_t n = strlen(path);
+    bool rtm = n > 4 && !strcmp(path + n - 4, ".rtm"); /* Radiance's own (obj2mesh), else through assimp */
+    if ((st = rtm ? icg_rtm_mesh_load(s, path, &local, material, err) : icg_mesh_load(s, path, &local, material, err)))
         return icg_error_prefix(err, WHERE_FMT, WHERE_ARGS(w));
     return ICG_OK;
+}
+
+/* `mod instance name  N octree [transform]  0  0`: a frozen octree's scene. */
+static icg_status add_instance(icg_scene *s, const where *w, const char *modifier, int nstr, const char *const *strs,
+                               int nint, int nreal, const char *dir, const icg_xform *xf, icg_error *err)
+{
+    if (nstr < 1)
+        return bad(err, w, "instance needs the octree (made by oconv -f) as its first string argument");
+    if (nint || nreal)
+        return bad(err, w, "instance takes no integer or real arguments");
+    icg_xform local;
+    icg_status st = icg_xform_parse(strs + 1, nstr - 1, xf, &local, NULL, err);
+    char path[ICG_SCENE_PATH_MAX];
+    if (!st)
+        st = find_scene_file(dir, strs[0], path, sizeof path, err);
+    if (!st)
+        st = icg_instance_load(s, path, &local, modifier, err);
+    return st ? icg_error_prefix(err, WHERE_FMT, WHERE_ARGS(w)) : ICG_OK;
 }
 
 static int is_one_of(const char *t, const char *const *list)
@@ -430,13 +468,13 @@ static const char *const material_types[] = {"plastic",    "metal",     "plastic
                                              "antimatter", "light",     "glow",       "spotlight",  "illum",
                                              NULL};
 static const char *const surface_types[] = {"polygon", "sphere", "bubble", "ring", "cylinder", "tube",
-                                            "cone", "cup", "source", "mesh", NULL};
+                                            "cone", "cup", "source", "mesh", "instance", NULL};
 /* Radiance types icgrid knows of but does not render: a clearer message than "unknown". */
 static const char *const unsupported_types[] = {
     "plasfunc", "metfunc",
     "transfunc", "plasdata", "metdata", "transdata", "BRTDfunc", "BSDF", "aBSDF",
     "prism1", "prism2", "mist", "texdata",
-    "instance", "ashik2", "WGMDfunc", NULL};
+    "ashik2", "WGMDfunc", NULL};
 
 /* `mod alias name target`: a second name for a material (Radiance 5+):
  * the target as it is now under its own modifier when `mod` is `inherit`
@@ -538,6 +576,10 @@ icg_status icg_primitive_add(icg_scene *s, const char *modifier, const char *typ
     if (is_one_of(type, surface_types)) {
         if (!is_void && material < 0)
             return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "undefined modifier '%s'", WHERE_ARGS(&w), modifier);
+        if (!strcmp(type, "instance"))
+            return add_instance(s, &w, modifier, nstr, strs, nint, nreal, dir, xf, err);
+        if (is_void && !strcmp(type, "mesh")) /* a void mesh has materials of its own */
+            return add_mesh(s, &w, -1, nstr, strs, nint, nreal, dir, xf, err);
         if (is_void) /* Radiance drops surfaces of the void material: they are invisible */
             return ICG_OK;
         if (!strcmp(type, "polygon"))

@@ -80,14 +80,17 @@ icg_status icg_scene_add_vertex(icg_scene *s, const float p[3], const float *nor
 {
     if (s->vertex_count >= UINT32_MAX)
         return icg_error_set(err, ICG_ERR_INPUT, "too many vertices (more than %u)", UINT32_MAX);
-    size_t need = s->vertex_count + 1, cap = s->vertex_cap, c2 = cap;
+    size_t need = s->vertex_count + 1, cap = s->vertex_cap, c2 = cap, c3 = cap;
     icg_status st = grow((void **)&s->vertices, &cap, need, 3 * sizeof(float), err);
     if (!st) /* normals are stored for every vertex; zero where the input had none */
         st = grow((void **)&s->vertex_normals, &c2, need, 3 * sizeof(float), err);
+    if (!st) /* and (u, v) too, for patterns (Radiance's Lu, Lv) */
+        st = grow((void **)&s->vertex_uv, &c3, need, 2 * sizeof(float), err);
     if (st)
         return st;
     s->vertex_cap = cap;
     float *v = s->vertices + 3 * s->vertex_count, *n = s->vertex_normals + 3 * s->vertex_count;
+    s->vertex_uv[2 * s->vertex_count] = s->vertex_uv[2 * s->vertex_count + 1] = 0;
     memcpy(v, p, 3 * sizeof(float));
     if (normal)
         memcpy(n, normal, 3 * sizeof(float));
@@ -214,6 +217,7 @@ void icg_scene_free(icg_scene *s)
     free(s->modifiers);
     free(s->vertices);
     free(s->vertex_normals);
+    free(s->vertex_uv);
     free(s->triangles);
     free(s->triangle_material);
     free(s->triangle_smooth);

@@ -103,7 +103,9 @@ typedef struct {
     int modifier;        /* the pattern that modifies this one, or -1 */
     int mix_pattern[2];  /* a mixture of patterns: the foreground's and background's chains (-1 void);
                             both -1 for a mixture of materials (or of void and void) */
-    char func[256];      /* brightdata, colordata, colorpict: the function of the interpolated values */
+    char funcs[3][128];  /* *data, *pict: the functions of the interpolated values (colordata, colorpict:
+                            one a channel, of its own value or of all three; the others: one) */
+    int func_count;
     char files[3][4096]; /* data files (colordata: r g b) or the picture, resolved; unused: "" */
     char calfile[4096];  /* the .cal file ("" for "."), found on RAYPATH when compiled */
     char *text;          /* text patterns: the words of the text joined by spaces, or NULL for the lines of
@@ -189,6 +191,7 @@ typedef struct {
     int material;
     int light;           /* index into lights[] when the surface is a sampled emitter, else -1 */
     bool flat;           /* a facet of a polygon or of a mesh without vertex normals */
+    float uv[2];         /* a mesh's local (u, v) there (Radiance's Lu, Lv), else 0 */
     unsigned geom_id, prim_id;
 } icg_hit;
 
@@ -297,6 +300,7 @@ void icg_scene_background(const icg_scene *scene, const float dir[3], bool count
 typedef struct {
     float pos[3], dir[3], normal[3];
     float dist;
+    float uv[2];         /* a mesh's (u, v) at the hit (Lu, Lv), else 0 */
 } icg_pattern_ray;
 
 /* Whether the scene has patterns or textures; if so every thread that

@@ -48,6 +48,7 @@ struct icg_scene {
 
     float *vertices;            /* xyz per vertex, world space */
     float *vertex_normals;      /* xyz per vertex, zero where the input gave none */
+    float *vertex_uv;           /* (u, v) per vertex for patterns (meshes' local coordinates), else zero */
     size_t vertex_count, vertex_cap;
     uint32_t *triangles;        /* 3 vertex indices per triangle */
     int *triangle_material;
@@ -71,6 +72,8 @@ struct icg_scene {
     float lo[3], hi[3];
     uint64_t hash;
     bool allow_commands;        /* run inline commands that are not built in (--allow-commands) */
+    int name_spaces;            /* private name spaces made so far (meshes' and instances' materials) */
+    int instance_depth;         /* instances being read inside one another */
     unsigned triangle_geom, quadric_geom;   /* Embree geometry IDs, RTC_INVALID_GEOMETRY_ID if none */
 };
 
@@ -105,6 +108,13 @@ icg_status icg_scene_add_distant(icg_scene *s, const icg_distant *d, icg_error *
  * Fails with a message (without file:line) if degenerate or not planar. */
 icg_status icg_polygon_add(icg_scene *s, const float (*pts)[3], int n, int material,
                            icg_error *err);
+
+/* Radiance's binary files (radfiles.c): a mesh's .rtm and an instance's
+ * frozen octree, added under xf; `material` is the primitive's modifier,
+ * -1 for void (the file's own materials, in a name space of their own). */
+icg_status icg_rtm_mesh_load(icg_scene *s, const char *path, const icg_xform *xf, int material, icg_error *err);
+icg_status icg_instance_load(icg_scene *s, const char *path, const icg_xform *xf, const char *modifier,
+                             icg_error *err);
 
 /* Reads a mesh file with assimp into triangles; material < 0 uses the mesh's
  * own diffuse colours as plastic materials. */
