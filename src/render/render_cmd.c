@@ -51,7 +51,7 @@ static const option_info options[] = {
     {"--cache-in", NULL, 1, "FILE.icc", "read-only base cache; new records stay in memory (pass 2 of the pipeline)", 0},
     {"--cache-out", NULL, 1, "FILE.icc", "write the cache (base and new records) at the end", 0},
     {"-av", "--ambient-value", 3, "R G B", "radiance added where the bounces run out (Radiance -av, default 0)", 0},
-    {"-lr", "--max-reflections", 1, "N", "reflections along a path: mirror, specular and diffuse; transmissions are free (Radiance -lr, default 8)", 0},
+    {"-lr", "--max-reflections", 1, "N", "reflections along a path: mirror, specular and diffuse; transmissions are free (Radiance -lr, default 8); Radiance's -N (Russian roulette past N) is taken as N, and 0 (no limit) as 100: a random end of a path would be noise that changes from frame to frame, and -lw ends faint branches", 0},
     {"-lw", "--min-weight", 1, "W", "specular branches (mirror, glass, smooth plastic, trans) weighing less than W in the pixel are not traced; diffuse bounces never are (Radiance -lw; default 1e-3)", 0},
     {"-st", "--specular-threshold", 1, "F", "rough lobes of specularity at most F are not sampled: their reflection joins the diffuse part's indirect light (Radiance -st, default 0.15; 0 samples every lobe)", 0},
     {"-ss", "--specular-sampling", 1, "F", "rough lobes: above 1.5 weighted samples, else Radiance's one-sample rule (weight 1, redrawn below the horizon); below 1 the spread scaled by F (Radiance -ss, default 1)", 0},
@@ -211,9 +211,9 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
             return bad_value(err, n, v, "a weight in [0, 1)");
         a->render.min_weight = (float)dv;
     } else if (!strcmp(n, "-lr")) {
-        if (!icg_parse_long(v, 0, 1000, &iv))
-            return bad_value(err, n, v, "a reflection count from 0 to 1000");
-        a->render.max_reflections = (int)iv;
+        if (!icg_parse_long(v, -1000, 1000, &iv))
+            return bad_value(err, n, v, "a reflection count from -1000 to 1000");
+        a->render.max_reflections = iv == 0 ? 100 : (int)labs(iv);
     } else if (!strcmp(n, "-st")) {
         if (!icg_parse_double(v, &dv) || dv < 0 || dv > 1)
             return bad_value(err, n, v, "a fraction from 0 to 1");
