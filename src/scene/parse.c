@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "base/hash.h"
 #include "base/path.h"
@@ -293,6 +294,34 @@ icg_status icg_scene_read_file(icg_scene *s, const char *path, char **text, size
     icg_status st = icg_read_whole_file(path, text, len, err);
     if (!st)
         s->hash = icg_hash_bytes(s->hash, *text, *len);
+    return st;
+}
+
+icg_status icg_scene_find_file(const char *dir, const char *name, char *out, size_t size, icg_error *err)
+{
+    icg_status st = icg_path_join(dir, name, out, size, err);
+    if (st || access(out, R_OK) == 0)
+        return st;
+    const char *raypath = getenv("RAYPATH");
+    for (const char *p = raypath && name[0] != '/' ? raypath : ""; *p;) {
+        size_t n = strcspn(p, ":");
+        if (n > 0 && n + strlen(name) + 2 < size) {
+            snprintf(out, size, "%.*s/%s", (int)n, p, name);
+            if (access(out, R_OK) == 0)
+                return ICG_OK;
+        }
+        p += n + (p[n] == ':');
+    }
+    return icg_error_set(err, ICG_ERR_INPUT, "cannot find '%s' next to the scene file or on RAYPATH", name);
+}
+
+icg_status icg_scene_hash_file(icg_scene *s, const char *path, icg_error *err)
+{
+    char *text;
+    size_t len;
+    icg_status st = icg_scene_read_file(s, path, &text, &len, err);
+    if (!st)
+        free(text);
     return st;
 }
 

@@ -62,26 +62,10 @@ static bool starts_transform(const char *w)
     return (w[1] == 'r' || w[1] == 'm') && w[2] >= 'x' && w[2] <= 'z' && !w[3];
 }
 
-/* A data file or picture: next to the scene file, else on RAYPATH. */
+/* A data file, picture, font or .cal file: next to the scene file, else on RAYPATH. */
 static icg_status find_file(const char *dir, const char *name, char *out, size_t size, icg_error *err)
 {
-    icg_status st = icg_path_join(dir, name, out, size, err);
-    if (st || access(out, R_OK) == 0)
-        return st;
-    const char *raypath = getenv("RAYPATH");
-    if (raypath && name[0] != '/') {
-        const char *p = raypath;
-        while (*p) {
-            size_t n = strcspn(p, ":");
-            if (n > 0 && n + strlen(name) + 2 < size) {
-                snprintf(out, size, "%.*s/%s", (int)n, p, name);
-                if (access(out, R_OK) == 0)
-                    return ICG_OK;
-            }
-            p += n + (p[n] == ':');
-        }
-    }
-    return icg_error_set(err, ICG_ERR_INPUT, "cannot find '%s' next to the scene file or on RAYPATH", name);
+    return icg_scene_find_file(dir, name, out, size, err);
 }
 
 static icg_status copy_word(char *dst, size_t size, const char *src, const char *what, icg_error *err)
@@ -195,6 +179,9 @@ static icg_status parse_text(icg_scene *s, icg_pattern *p, const char *type, int
         for (int k = 0; k < 3; k++)
             p->args[k] = wa[k], p->args[3 + k] = wr[k], p->args[6 + k] = wd[k];
     }
+    for (int k = 0; k < 2 && p->files[k][0]; k++) /* the font and the text file are part of the scene */
+        if ((st = icg_scene_hash_file(s, p->files[k], err)))
+            return st;
     icg_text_args args;
     if ((st = icg_text_args_parse(mix ? ICG_TEXT_MIX : !strcmp(type, "colortext") ? ICG_TEXT_COLOR : ICG_TEXT_BRIGHT,
                                   p->args, p->arg_count, &args, err)))
@@ -269,8 +256,14 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
     if (!st && at >= nstr)
         st = icg_error_set(err, ICG_ERR_INPUT, "needs the .cal file (or '.') after %s",
                            syn->leading_exprs ? "its expressions" : "its files");
-    if (!st && strcmp(strs[at], ".") != 0)
-        st = copy_word(p->calfile, sizeof p->calfile, strs[at], "a .cal file name", err);
+    if (!st && strcmp(strs[at], ".") != 0) {
+        /* found now, as data files are, so its bytes join the scene's hash */
+        char found[sizeof p->calfile];
+        if (find_file(dir, strs[at], found, sizeof found, NULL) == ICG_OK && access(found, R_OK) == 0)
+            st = icg_scene_hash_file(s, found, err);
+        if (!st)
+            st = copy_word(p->calfile, sizeof p->calfile, strs[at], "a .cal file name", err);
+    }
     at++;
     while (!st && syn->coordinates && at < nstr && !starts_transform(strs[at])) {
         if (p->expr_count == ICG_PATTERN_MAX_EXPR)
@@ -285,6 +278,8 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
         st = icg_error_set(err, ICG_ERR_INPUT, "unexpected argument '%s' where a transform may start", strs[at]);
     if (!st)
         st = pattern_transform(p, strs + at, nstr - at, xf, err);
+    for (int k = 0; !st && k < 3 && p->files[k][0]; k++) /* what it reads is part of the scene */
+        st = icg_scene_hash_file(s, p->files[k], err);
     if (!st && syn->mixture)
         st = add_mixture(s, p, operand, err);
     else if (!st)

@@ -398,21 +398,10 @@ static icg_status add_source(icg_scene *s, const where *w, int material, int nst
     return icg_scene_add_distant(s, &ds, err);
 }
 
-/* A file a primitive names: next to the scene file, else on RAYPATH (where
- * Radiance looks for meshes and octrees). */
+/* A file a primitive names (a mesh, an octree): next to the scene file, else on RAYPATH. */
 static icg_status find_scene_file(const char *dir, const char *name, char *out, size_t size, icg_error *err)
 {
-    icg_status st = icg_path_join(dir, name, out, size, err);
-    if (st || access(out, R_OK) == 0 || name[0] == '/')
-        return st;
-    const char *raypath = getenv("RAYPATH");
-    for (const char *p = raypath ? raypath : ""; *p;) {
-        size_t n = strcspn(p, ":");
-        if (n > 0 && (size_t)snprintf(out, size, "%.*s/%s", (int)n, p, name) < size && access(out, R_OK) == 0)
-            return ICG_OK;
-        p += n + (p[n] == ':');
-    }
-    return icg_path_join(dir, name, out, size, err); /* not found: the reader says so, naming it */
+    return icg_scene_find_file(dir, name, out, size, err);
 }
 
 static icg_status add_mesh(icg_scene *s, const where *w, int material, int nstr,

@@ -75,7 +75,9 @@ static icg_status add_private(icg_scene *s, const icg_octree_prim *prims, size_t
 icg_status icg_rtm_mesh_load(icg_scene *s, const char *path, const icg_xform *xf, int material, icg_error *err)
 {
     icg_rtm m;
-    icg_status st = icg_rtm_read(path, &m, err);
+    icg_status st = icg_scene_hash_file(s, path, err); /* its bytes are part of the scene */
+    if (!st)
+        st = icg_rtm_read(path, &m, err);
     if (st)
         return st;
     char dir[ICG_SCENE_PATH_MAX];
@@ -132,7 +134,9 @@ icg_status icg_instance_load(icg_scene *s, const char *path, const icg_xform *xf
     if (s->instance_depth >= ICG_SCENE_MAX_DEPTH)
         return icg_error_set(err, ICG_ERR_INPUT, "%s: instances nested more than %d deep", path, ICG_SCENE_MAX_DEPTH);
     icg_octree_scene o;
-    icg_status st = icg_octree_read(path, &o, err);
+    icg_status st = icg_scene_hash_file(s, path, err); /* its bytes are part of the scene */
+    if (!st)
+        st = icg_octree_read(path, &o, err);
     if (st)
         return st;
     char dir[ICG_SCENE_PATH_MAX];

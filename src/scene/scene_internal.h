@@ -127,6 +127,15 @@ icg_status icg_mesh_load(icg_scene *s, const char *path, const icg_xform *xf, in
 /* Reads a whole file into a NUL-terminated buffer the caller frees. */
 icg_status icg_read_whole_file(const char *path, char **text, size_t *len, icg_error *err);
 
+/* A file a scene names (data, picture, font, .cal, mesh, octree): next to
+ * the scene file (dir), else in each folder of RAYPATH, as Radiance looks. */
+icg_status icg_scene_find_file(const char *dir, const char *name, char *out, size_t size, icg_error *err);
+
+/* Adds a file's bytes to the scene hash: every file a render depends on
+ * (data, pictures, fonts, .cal files, meshes, octrees) is in it, so a cache
+ * file made before one of them changed is refused. */
+icg_status icg_scene_hash_file(icg_scene *s, const char *path, icg_error *err);
+
 /* Reads a whole file and adds its bytes to the scene hash. */
 icg_status icg_scene_read_file(icg_scene *s, const char *path, char **text, size_t *len, icg_error *err);
 
