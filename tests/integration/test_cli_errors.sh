@@ -51,4 +51,24 @@ expect_error "negative specular sampling" \
 expect_error "specular threshold above 1" \
     "-st: '2' is not a fraction from 0 to 1" -st 2 -vf "$vf" scenes/cornell/cornell.rad
 
+# inline commands: a program is refused unless --allow-commands is given,
+# and even then it runs without a shell (the ';' is cat's argument)
+printf 'void plastic grey 0 0 5 .5 .5 .5 0 0\ngrey sphere s 0 0 4 0 0 -3 1\n' >"$tmp/part.rad"
+printf '!cat %s\n' "$tmp/part.rad" >"$tmp/program.rad"
+printf '!cat %s;touch %s\n' "$tmp/part.rad" "$tmp/touched" >"$tmp/shell.rad"
+expect_error "a program in a scene without --allow-commands" \
+    "inline command '!cat' is not built into icgrid" -vp 0 0 0 -vd 0 0 -1 -vu 0 1 0 "$tmp/program.rad"
+if "$ICGRID" render -x 8 -y 8 -q --allow-commands -vp 0 0 0 -vd 0 0 -1 -vu 0 1 0 -o "$tmp/allowed.exr" "$tmp/program.rad"; then
+    echo "ok   a program in a scene with --allow-commands"
+else
+    echo "FAIL a program in a scene with --allow-commands did not render"
+    fail=$((fail + 1))
+fi
+expect_error "shell syntax with --allow-commands" \
+    "';' in an inline command" --allow-commands -vp 0 0 0 -vd 0 0 -1 -vu 0 1 0 "$tmp/shell.rad"
+if [[ -e $tmp/touched ]]; then
+    echo "FAIL a shell ran the scene's command"
+    fail=$((fail + 1))
+fi
+
 [[ $fail -eq 0 ]]
