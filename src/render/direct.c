@@ -46,6 +46,13 @@ typedef struct {
     unsigned char state;  /* 0 not looked at, 1 geometry known, 2 traced */
 } piece;
 
+/* A patterned light (a distribution) cut into many pieces is evaluated at
+ * the corners of TINT_CELLS x TINT_CELLS cells over it and interpolated in
+ * between, rather than at each of up to 256 pieces: a distribution is
+ * smooth over the few degrees a light spans, and its function costs more
+ * than a shadow ray. */
+#define TINT_CELLS 4
+
 /* One light as the point sees it. */
 typedef struct {
     int slot;             /* its place in the list: a light, or after them a virtual source */
@@ -62,6 +69,8 @@ typedef struct {
     float potential[3];   /* unoccluded contribution */
     float brightness;     /* its luminance: the sort key */
     float tail;           /* brightness of this and every fainter light */
+    bool lattice;         /* tints holds the light's pattern at a lattice over it (light_contribution) */
+    float tints[TINT_CELLS + 1][TINT_CELLS + 1][3];
 } source;
 
 struct icg_direct_scratch {
@@ -289,7 +298,16 @@ static bool sample_piece(const icg_integrator *in, icg_path *path, const source 
     if (!icg_light_sample_piece(in->scene, src->light, src->from, ku, kv, iu, iv, ju, jv, ls) ||
         !(ls->solid_angle > 0))
         return false;
-    if (tint) {
+    if (tint && src->lattice) { /* between the lattice's corners */
+        float u = ((float)iu + ju) / (float)ku * TINT_CELLS, v = ((float)iv + jv) / (float)kv * TINT_CELLS;
+        int a = u >= TINT_CELLS ? TINT_CELLS - 1 : (int)u, b = v >= TINT_CELLS ? TINT_CELLS - 1 : (int)v;
+        float fu = u - (float)a, fv = v - (float)b;
+        for (int k = 0; k < 3; k++)
+            tint[k] = (1 - fv) * ((1 - fu) * src->tints[b][a][k] + fu * src->tints[b][a + 1][k]) +
+                      fv * ((1 - fu) * src->tints[b + 1][a][k] + fu * src->tints[b + 1][a + 1][k]);
+        if (!(tint[0] > 0 || tint[1] > 0 || tint[2] > 0))
+            return false;
+    } else if (tint) {
         tint[0] = tint[1] = tint[2] = 1;
         if (src->emitter->pattern >= 0) { /* a distribution: as a ray from the point would find it */
             icg_pattern_ray pr = {.dist = isinf(ls->distance) ? 1e10f : ls->distance};
@@ -312,6 +330,28 @@ static bool sample_piece(const icg_integrator *in, icg_path *path, const source 
     if (src->virt)
         icg_virtual_unfold(in, src->virt, 0, ls->dir, ls->dir);
     return true;
+}
+
+/* The lattice of a patterned light cut into more pieces than it has cells;
+ * none (each piece evaluated) when a corner cannot be seen from the point. */
+static void tint_lattice(const icg_integrator *in, icg_path *path, source *src)
+{
+    src->lattice = false;
+    if (src->emitter->pattern < 0 || src->ku * src->kv <= TINT_CELLS * TINT_CELLS)
+        return;
+    for (int b = 0; b <= TINT_CELLS; b++)
+        for (int a = 0; a <= TINT_CELLS; a++) {
+            icg_light_sample ls;
+            float spot;
+            /* a corner exactly: the uncut light at (a, b) / TINT_CELLS; sample_piece leaves the
+               tint alone when the corner cannot send light here (the -1), sets it else (0 is black) */
+            src->tints[b][a][0] = -1;
+            sample_piece(in, path, src, 1, 1, 0, 0, (float)a / TINT_CELLS, (float)b / TINT_CELLS, &ls, &spot,
+                         src->tints[b][a]);
+            if (src->tints[b][a][0] < 0)
+                return;
+        }
+    src->lattice = true;
 }
 
 /* The light that gets along a shadow ray of src: through glass, or for a
@@ -506,6 +546,7 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
     piece *pcs = path->scratch->pieces;
     int ku = src->ku, kv = src->kv, n = ku * kv;
     const float *radiance = src->emitter->color;
+    tint_lattice(in, path, src);
     if (n == 1 && !src->exact) { /* one piece (most hits of a cache record's rays): one ray */
         piece *pc = &pcs[0];
         piece_geometry(in, path, q, src, sf, 0, 0, pc);
