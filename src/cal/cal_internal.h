@@ -156,6 +156,9 @@ void icg_cal_warn(icg_cal *cal, const char *fmt, ...) __attribute__((format(prin
 
 /* The library of names rayinit.cal defines, icgrid's own text (library.c). */
 extern const char icg_cal_library[];
+/* icgrid's own text of a standard function file (skybright.cal,
+ * perezlum.cal) for where RAYPATH has none, or NULL. */
+const char *icg_cal_builtin_file(const char *name);
 
 /* Parser (parse.c): statements into definitions, or one expression. */
 icg_status icg_cal_parse_statements(icg_cal *cal, const char *text, const char *origin, icg_error *err);

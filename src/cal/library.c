@@ -4,6 +4,8 @@
  * local frame of *func materials), written for icgrid from their documented
  * meanings. It stands in for rayinit.cal when RAYPATH has none, so a scene
  * renders the same on a machine without Radiance. */
+#include <string.h>
+
 #include "cal/cal_internal.h"
 
 /* Truth is a positive value, as `if` reads it. */
@@ -99,3 +101,44 @@ const char icg_cal_library[] =
     "Idx = Ldx(-Dx, -Dy, -Dz);\n"
     "Idy = Ldy(-Dx, -Dy, -Dz);\n"
     "Idz = RdotP;\n";
+
+/* The sky functions gensky and gendaylit name (skybright.cal, perezlum.cal),
+ * icgrid's own text from the models' published formulas, for a machine
+ * without Radiance: a sky icgrid generates then renders without it. Near
+ * the horizon both fade into the ground's brightness (a steep weighted
+ * mean in Dz). */
+static const char sky_gensky[] =
+    "{ gensky's skies (icgrid): A1 the kind (1 CIE clear, 2 CIE overcast, 3 uniform, 4 CIE intermediate),\n"
+    "  A2 the zenith's brightness, A3 the ground's, A4 the normalisation for the sun's place,\n"
+    "  A5 A6 A7 the direction to the sun }\n"
+    "sun_cos = Dx*A5 + Dy*A6 + Dz*A7;\n"
+    "sun_angle = Acos(sun_cos);\n"
+    "sun_zenith_angle = Acos(A7);\n"
+    "zenith_angle = Acos(Dz);\n"
+    "blend(wa, a, wb, b) : (wa*a + wb*b)/(wa + wb);\n"
+    "skybr = blend((Dz + 1.01)^10, select(A1, clear_sky, overcast_sky, uniform_sky, intermediate_sky),\n"
+    "              (Dz + 1.01)^-10, A3);\n"
+    "clear_sky = A2*(.91 + 10*exp(-3*sun_angle) + .45*sun_cos*sun_cos)*if(Dz - .01, 1 - exp(-.32/Dz), 1)/A4;\n"
+    "overcast_sky = A2*(1 + 2*Dz)/3;\n"
+    "uniform_sky = A2;\n"
+    "intermediate_sky = A2*((1.35*sin(5.631 - 3.59*zenith_angle) + 3.12)*sin(4.396 - 2.6*sun_zenith_angle)\n"
+    "                   + 6.37 - zenith_angle)/2.326\n"
+    "                   *exp(sun_angle*-.563*((2.629 - zenith_angle)*(1.562 - sun_zenith_angle) + .812))/A4;\n";
+
+static const char sky_perez[] =
+    "{ gendaylit's Perez all-weather sky (icgrid): A1 the diffuse normalisation, A2 the ground's\n"
+    "  brightness, A3..A7 the model's coefficients a..e, A8 A9 A10 the direction to the sun }\n"
+    "sun_cos = Dx*A8 + Dy*A9 + Dz*A10;\n"
+    "sun_angle = Acos(sun_cos);\n"
+    "blend(wa, a, wb, b) : (wa*a + wb*b)/(wa + wb);\n"
+    "perez(dz) = A1*(1 + A3*Exp(A4/dz))*(1 + A5*Exp(A6*sun_angle) + A7*sun_cos*sun_cos);\n"
+    "skybright = blend((Dz + 1.01)^10, perez(if(Dz - .01, Dz, .01)), (Dz + 1.01)^-10, A2);\n";
+
+const char *icg_cal_builtin_file(const char *name)
+{
+    if (!strcmp(name, "skybright.cal"))
+        return sky_gensky;
+    if (!strcmp(name, "perezlum.cal"))
+        return sky_perez;
+    return NULL;
+}

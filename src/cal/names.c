@@ -334,6 +334,21 @@ icg_status icg_cal_load_file(icg_cal *cal, const char *name, const char *dir, ic
         return icg_error_set(err, ICG_ERR_INPUT, "%s: cannot add definitions after the name space is finalized",
                              name);
     char path[PATH_MAX];
+    const char *own = icg_cal_builtin_file(name);
+    if (!find_file(name, dir, path, sizeof path) && own) { /* icgrid's own, loaded once too */
+        char key[PATH_MAX];
+        snprintf(key, sizeof key, "(icgrid's %s)", name);
+        for (int32_t i = 0; i < cal->nloaded; i++)
+            if (!strcmp(cal->loaded[i], key))
+                return ICG_OK;
+        char *copy = strdup(key);
+        if (!copy || !grow((void **)&cal->loaded, &cal->caploaded, cal->nloaded, sizeof *cal->loaded)) {
+            free(copy);
+            return icg_error_set(err, ICG_ERR_NOMEM, "%s: out of memory", name);
+        }
+        cal->loaded[cal->nloaded++] = copy;
+        return icg_cal_parse_statements(cal, own, key, err);
+    }
     if (!find_file(name, dir, path, sizeof path)) {
         const char *rp = getenv("RAYPATH");
         return icg_error_set(err, ICG_ERR_INPUT, "cannot find function file '%s'%s%s%s (RAYPATH=%s)", name,

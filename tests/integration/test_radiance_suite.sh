@@ -43,10 +43,10 @@ check "--quick --check" 0 "| rif | view | icgrid loads |" "$suite" --quick --che
 
 # ---- 2. rows that do not load do not stop the run --------------------------------
 check "a missing input and a refused scene" 0 "" "$suite" --quick --out "$tmp/rows.md" \
-    --only "prism1 fish" --only "glass up" --only "nosuch def"
+    --only "prism1 fish" --only "wgmdf def" --only "nosuch def"
 grep -qE '^\| prism1 \| fish \| missing input: vase\.rtm' "$tmp/rows.md" || bad "no missing-input row for prism1 fish"
-grep -qE '^\| glass \| up \| no: .+ \| - \| [0-9.e+-]+ \|' "$tmp/rows.md" ||
-    bad "glass up: no row of icgrid's refusal and rpict's mean"
+grep -qE '^\| wgmdf \| def \| no: .+ \| - \| [0-9.e+-]+ \|' "$tmp/rows.md" ||
+    bad "wgmdf def: no row of icgrid's refusal and rpict's mean"
 grep -qE '^\| nosuch \| def \| not run \|.*\| no nosuch\.rif in the suite \|$' "$tmp/rows.md" || bad "no row for an unknown rif"
 
 # ---- 3. a loaded case, and --check ------------------------------------------------
@@ -56,8 +56,8 @@ check "fixture --check" 0 "within 5%" "$suite" --quick --check --suite "$fixture
 num='[0-9][0-9.e+-]*'
 grep -qE "^\| room \| def \| yes \| $num \| $num \| $num \| $num \| $num \| $num \| within 5% \|$" "$tmp/room.md" ||
     bad "room def: the row lacks both means, ratio, RMSE and times: $(grep '^| room' "$tmp/room.md" || true)"
-echo "room fish" >>"$tmp/expected.txt"
-check "fixture --check, an expected case that does not load" 1 "room fish is in expected.txt but does not load" \
+echo "odd def" >>"$tmp/expected.txt"
+check "fixture --check, an expected case that does not load" 1 "odd def is in expected.txt but does not load" \
     "$suite" --quick --check --suite "$fixture" --expected "$tmp/expected.txt" --out "$tmp/room2.md"
 check "bad option" 2 "unknown option" "$suite" --frobnicate
 
