@@ -650,6 +650,31 @@ static void a_missing_file_is_an_error_naming_it_and_raypath(void **state)
     icg_cal_free(cal);
 }
 
+static void without_radiance_the_library_and_the_sky_files_are_icgrids_own(void **state)
+{
+    (void)state;
+    setenv("RAYPATH", "/nonexistent", 1);
+    icg_cal *cal = make(NULL);
+    icg_error err;
+    assert_int_equal(icg_cal_load_ray_names(cal, &err), ICG_OK);
+    assert_true(icg_cal_defined(cal, "DEGREE"));
+    assert_int_equal(icg_cal_load_file(cal, "skybright.cal", NULL, &err), ICG_OK);
+    assert_int_equal(icg_cal_load_file(cal, "perezlum.cal", NULL, &err), ICG_OK);
+    assert_true(icg_cal_defined(cal, "skybr"));
+    assert_true(icg_cal_defined(cal, "skybright"));
+    /* a uniform sky (A1 = 3) of zenith brightness 2 is 2 overhead */
+    icg_cal_expr e;
+    assert_int_equal(icg_cal_compile(cal, "skybr", "test", &e, &err), ICG_OK);
+    assert_int_equal(icg_cal_finalize(cal, &err), ICG_OK);
+    icg_cal_state *st;
+    assert_int_equal(icg_cal_state_create(cal, &st, &err), ICG_OK);
+    double ch[ICG_CAL_RAY_CHANNELS] = {0, 0, 1}, args[7] = {3, 2, 0.5, 1, 0, 0, 1};
+    icg_cal_env env = {ch, ICG_CAL_RAY_CHANNELS, args, 7};
+    assert_float_equal(icg_cal_eval(cal, e, st, &env), 2, 1e-4); /* the ground weighs (2.01)^-20 */
+    icg_cal_state_free(st);
+    icg_cal_free(cal);
+}
+
 static void errors_in_a_file_name_the_file_and_line(void **state)
 {
     (void)state;
@@ -805,6 +830,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(a_file_next_to_the_scene_comes_before_raypath, scratch_setup,
                                         scratch_teardown),
         cmocka_unit_test(a_missing_file_is_an_error_naming_it_and_raypath),
+        cmocka_unit_test(without_radiance_the_library_and_the_sky_files_are_icgrids_own),
         cmocka_unit_test_setup_teardown(errors_in_a_file_name_the_file_and_line, scratch_setup, scratch_teardown),
         cmocka_unit_test(every_library_file_of_plain_definitions_loads),
         cmocka_unit_test(two_threads_evaluate_one_name_space_with_the_same_results),
