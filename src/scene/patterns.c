@@ -99,7 +99,7 @@ static icg_status compile_one(icg_scene *s, const icg_pattern *p, icg_compiled_p
     for (int k = 0; !st && k < p->func_count; k++) {
         st = icg_cal_compile(s->cal, p->funcs[k], p->origin, &c->func[k], err);
         /* Radiance's fundefined: the definition in the file's context, else the global one */
-        char qualified[300];
+        char qualified[sizeof p->funcs[k] + sizeof context + 2];
         snprintf(qualified, sizeof qualified, "%s`%s", p->funcs[k], context);
         int params = context[0] ? icg_cal_params(s->cal, qualified) : -1;
         if (params < 0)
