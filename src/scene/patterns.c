@@ -152,8 +152,6 @@ void icg_scene_free_patterns(icg_scene *s)
     icg_cal_free(s->cal);
 }
 
-bool icg_scene_has_patterns(const icg_scene *s) { return s->pattern_count > 0; }
-
 icg_status icg_scene_cal_state_create(const icg_scene *s, icg_cal_state **state, icg_error *err)
 {
     *state = NULL;

@@ -303,9 +303,8 @@ typedef struct {
     float uv[2];         /* a mesh's (u, v) at the hit (Lu, Lv), else 0 */
 } icg_pattern_ray;
 
-/* Whether the scene has patterns or textures; if so every thread that
- * shades needs an evaluation state (NULL without patterns). */
-bool icg_scene_has_patterns(const icg_scene *scene);
+/* The evaluation state of the scene's patterns that every thread that
+ * shades needs (NULL without patterns). */
 icg_status icg_scene_cal_state_create(const icg_scene *scene, icg_cal_state **state, icg_error *err);
 
 /* Multiplies color by the patterns of the chain from `pattern` (a

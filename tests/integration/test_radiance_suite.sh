@@ -37,17 +37,27 @@ bad() {
 suite=scripts/radiance-suite.sh
 fixture=tests/radiance/suite-fixture
 
-# ---- 1. the expected cases of the real suite -------------------------------------
-check "--quick --check" 0 "| rif | view | icgrid loads |" "$suite" --quick --check --out "$tmp/quick.md"
-[[ -s $tmp/quick.md ]] || bad "--quick wrote no $tmp/quick.md"
+# Radiance's suite is data beside the repository (../shared/radiance-tests,
+# or RADIANCE_SUITE), not part of it: where it is absent, parts 1 and 2 are
+# skipped, saying so, and the fixture of part 3 still runs.
+real_suite=${RADIANCE_SUITE:-../shared/radiance-tests}
+if [[ -d $real_suite ]]; then
+    # ---- 1. the expected cases of the real suite ---------------------------------
+    check "--quick --check" 0 "| rif | view | icgrid loads |" "$suite" --quick --check --suite "$real_suite" \
+        --out "$tmp/quick.md"
+    [[ -s $tmp/quick.md ]] || bad "--quick wrote no $tmp/quick.md"
 
-# ---- 2. rows that do not load do not stop the run --------------------------------
-check "a missing input and a refused scene" 0 "" "$suite" --quick --out "$tmp/rows.md" \
-    --only "prism1 fish" --only "wgmdf def" --only "nosuch def"
-grep -qE '^\| prism1 \| fish \| missing input: vase\.rtm' "$tmp/rows.md" || bad "no missing-input row for prism1 fish"
-grep -qE '^\| wgmdf \| def \| no: .+ \| - \| [0-9.e+-]+ \|' "$tmp/rows.md" ||
-    bad "wgmdf def: no row of icgrid's refusal and rpict's mean"
-grep -qE '^\| nosuch \| def \| not run \|.*\| no nosuch\.rif in the suite \|$' "$tmp/rows.md" || bad "no row for an unknown rif"
+    # ---- 2. rows that do not load do not stop the run ----------------------------
+    check "a missing input and a refused scene" 0 "" "$suite" --quick --suite "$real_suite" --out "$tmp/rows.md" \
+        --only "prism1 fish" --only "wgmdf def" --only "nosuch def"
+    grep -qE '^\| prism1 \| fish \| missing input: vase\.rtm' "$tmp/rows.md" || bad "no missing-input row for prism1 fish"
+    grep -qE '^\| wgmdf \| def \| no: .+ \| - \| [0-9.e+-]+ \|' "$tmp/rows.md" ||
+        bad "wgmdf def: no row of icgrid's refusal and rpict's mean"
+    grep -qE '^\| nosuch \| def \| not run \|.*\| no nosuch\.rif in the suite \|$' "$tmp/rows.md" ||
+        bad "no row for an unknown rif"
+else
+    echo "test_radiance_suite: Radiance's suite is not at $real_suite (set RADIANCE_SUITE): parts 1 and 2 skipped"
+fi
 
 # ---- 3. a loaded case, and --check ------------------------------------------------
 echo "room def" >"$tmp/expected.txt"
