@@ -18,6 +18,17 @@ typedef struct {
 #define WHERE_FMT "%s:%d: %s %s: "
 #define WHERE_ARGS(w) (w)->file, (w)->line, (w)->type, (w)->name
 
+/* A material's name, whose length the caller has checked: copied without
+ * snprintf, whose truncation warning cannot see that check. */
+static void set_name(char dst[64], const char *src)
+{
+    size_t n = strlen(src);
+    if (n > 63)
+        n = 63;
+    memcpy(dst, src, n);
+    dst[n] = '\0';
+}
+
 static icg_status bad(icg_error *err, const where *w, const char *msg)
 {
     return icg_error_set(err, ICG_ERR_INPUT, WHERE_FMT "%s", WHERE_ARGS(w), msg);
@@ -63,7 +74,7 @@ static icg_status add_material(icg_scene *s, const where *w, int nstr, const cha
     icg_material m;
     memset(&m, 0, sizeof m);
     m.pattern = -1;
-    snprintf(m.name, sizeof m.name, "%s", w->name);
+    set_name(m.name, w->name);
     const char *t = w->type;
     icg_status st;
     if (!strcmp(t, "plastic") || !strcmp(t, "metal")) {
@@ -490,7 +501,7 @@ static icg_status add_alias(icg_scene *s, const where *w, const char *modifier, 
     if (strlen(w->name) >= sizeof s->materials[0].name)
         return bad(err, w, "material name longer than 63 characters");
     icg_material m = s->materials[target];
-    snprintf(m.name, sizeof m.name, "%s", w->name);
+    set_name(m.name, w->name);
     m.pattern = pattern;
     return icg_scene_add_material(s, &m, err);
 }
@@ -515,7 +526,7 @@ static icg_status add_pattern_before_material(icg_scene *s, const where *w, cons
     if (st)
         return st;
     icg_material m = s->materials[material];
-    snprintf(m.name, sizeof m.name, "%s", w->name);
+    set_name(m.name, w->name);
     m.pattern = s->pattern_count - 1;
     return icg_scene_add_material(s, &m, err);
 }
