@@ -205,7 +205,20 @@ icg_shadow_end icg_shadow_follow(const icg_integrator *in, icg_path *path, int l
                 *at = h;
                 return ICG_SHADOW_AT_MIRROR;
             }
-            if (m->type == ICG_MAT_DIELECTRIC || m->type == ICG_MAT_INTERFACE) {
+            if (m->type == ICG_MAT_MIXTURE) {
+                /* Radiance's raymixture on a shadow ray: a void side lets its share through, an
+                   opaque material stops the rest */
+                icg_pattern_ray pr = {.dist = h.t, .uv = {h.uv[0], h.uv[1]}};
+                memcpy(pr.pos, h.pos, sizeof pr.pos);
+                memcpy(pr.dir, r->d, sizeof pr.dir);
+                memcpy(pr.normal, h.shading_normal, sizeof pr.normal);
+                double coef = icg_scene_mixture_coefficient(in->scene, m, &pr, path->cal);
+                float through = (float)((m->mix[0] < 0 ? coef : 0) + (m->mix[1] < 0 ? 1 - coef : 0));
+                if (!(through > 0))
+                    return ICG_SHADOW_BLOCKED;
+                for (int k = 0; k < 3; k++)
+                    tr[k] *= through;
+            } else if (m->type == ICG_MAT_DIELECTRIC || m->type == ICG_MAT_INTERFACE) {
                 float n[3], sign = h.front ? 1.0f : -1.0f;
                 for (int k = 0; k < 3; k++)
                     n[k] = sign * h.geo_normal[k];

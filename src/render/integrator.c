@@ -49,6 +49,7 @@ void icg_integrator_init(icg_integrator *in, const icg_scene *scene, const icg_r
         /* what a shadow ray may find a way past */
         in->has_see_through |= t == ICG_MAT_GLASS || t == ICG_MAT_ILLUM || t == ICG_MAT_DIELECTRIC ||
                                t == ICG_MAT_INTERFACE || t == ICG_MAT_ANTIMATTER ||
+                               (t == ICG_MAT_MIXTURE && (in->materials[i].mix[0] < 0 || in->materials[i].mix[1] < 0)) ||
                                icg_trans_passes_shadows(&in->materials[i]);
     }
     in->lights = icg_scene_lights(scene, &in->light_count);

@@ -43,6 +43,7 @@ cases=(
     "scenes/checks/mirror_alt.rad scenes/checks/mirror.vf 1 128 128"
     "scenes/checks/patterns.rad scenes/checks/patterns.vf 1 256 64"
     "scenes/checks/generated.rad scenes/checks/generated.vf 1 256 128"
+    "scenes/checks/screen.rad scenes/checks/screen.vf 1 128 64"
 )
 for c in "${cases[@]}"; do
     read -r scene view ab ad spp <<<"$c"
