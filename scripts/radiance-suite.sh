@@ -36,6 +36,8 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 # shellcheck source=tests/radiance/env.sh
 . "$root/tests/radiance/env.sh"
+# shellcheck source=scripts/radiance/suite-common.sh
+. "$root/scripts/radiance/suite-common.sh"
 
 out=out/radiance-suite.md
 suite=${RADIANCE_SUITE:-$root/../shared/radiance-tests}
@@ -145,15 +147,6 @@ plan_rifs() {
     done
 }
 
-# NUL-separated list file -> the array named $2
-# shellcheck disable=SC2034  # into is the caller's array
-read_list() {
-    local -n into=$2
-    into=()
-    [[ -s $1 ]] && mapfile -d '' -t into <"$1"
-    return 0
-}
-
 # the octree of one rif, as rad builds it (with mkillum's output for illum
 # files); once a rif. Prints nothing; leaves $work/oct/RIF.oct or RIF.err
 build_octree() {
@@ -203,44 +196,6 @@ run_mkillum() {
         return 1
     fi
 }
-
-# the last line of a log, cut for a table cell; $2 if the log is empty
-last_line() {
-    local line
-    line=$(grep -v '^[[:space:]]*$' "$1" | tail -n 1 || true)
-    cell "${line:-${2:-failed}}"
-}
-
-# the first error line of icgrid, shortened: "FILE:LINE: what: why" keeps
-# FILE:LINE: what
-first_error() {
-    local line
-    line=$(grep -m1 -v '^[[:space:]]*$' "$1" || true)
-    line=${line#icgrid render: }
-    line=${line#./}
-    if [[ $line =~ ^([^:\ ]+:[0-9]+:\ [^:]+):\  ]]; then
-        line=${BASH_REMATCH[1]}
-    fi
-    cell "${line:-${2:-failed}}"
-}
-
-# rpict's (or mkillum's) error in its log: the first fatal or error line,
-# else the last line; $2 if the log is empty
-tool_error() {
-    local line
-    line=$(grep -m1 -iE 'fatal|error|cannot' "$1" || true)
-    [[ -n $line ]] || line=$(grep -v '^[[:space:]]*$' "$1" | tail -n 1 || true)
-    cell "${line:-$2}"
-}
-
-cell() {
-    local s=${1//|/\\|}
-    ((${#s} > 120)) && s="${s:0:117}..."
-    printf '%s' "$s"
-}
-
-now() { date +%s.%N; }
-seconds() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", b - a }'; }
 
 # mean luminance (Rec. 709 weights, as imgcmp) of a Radiance picture
 mean_luminance() {
@@ -336,7 +291,6 @@ render_icgrid() {
 }
 
 field() { awk -v f="$1" '{ for (i = 1; i < NF; i++) if ($i == f) print $(i + 1) }' <<<"$2"; }
-within() { awk -v r="$1" 'BEGIN { exit !(r >= 0.95 && r <= 1.05) }'; }
 
 table() {
     echo "| rif | view | icgrid loads | icgrid mean | rpict mean | ratio | rel. RMSE | icgrid s | rpict s | notes |"
