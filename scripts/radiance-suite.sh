@@ -40,25 +40,8 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 . "$root/scripts/radiance/suite-common.sh"
 # shellcheck source=scripts/radiance/suite-options.sh
 . "$root/scripts/radiance/suite-options.sh"
-
-# the cases "rif view" to run: --only, else --quick's expected ones, else all
-wanted() {
-    if ((${#only[@]})); then
-        printf '%s\n' "${only[@]}"
-    elif ((quick)); then
-        expected_cases
-    else
-        local rif v
-        for rif in "$work"/suite/*.rif; do
-            rif=$(basename "$rif" .rif)
-            while read -r v; do echo "$rif $v"; done <"$work/plan/$rif/views"
-        done
-    fi
-}
-
-expected_cases() {
-    sed 's/#.*//' "$expected" | awk 'NF == 2 { print $1, $2 }'
-}
+# shellcheck source=scripts/radiance/suite-plan.sh
+. "$root/scripts/radiance/suite-plan.sh"
 
 # The stand-in for sunset.hdr (a photograph of the sunset of Nov. 6 2018 in
 # Berkeley): gensky's clear sky without sun for that day at 17:00 PST (the
@@ -86,21 +69,6 @@ make_sky() {
 make_font() {
     awk 'BEGIN { print 32, 0; for (c = 33; c <= 126; c++) print c, 4, 40, 0, 216, 0, 216, 200, 40, 200 }' \
         >"$1/helvet.fnt"
-}
-
-plan_rifs() {
-    local rif rifs
-    mkdir -p "$work/plan"
-    if ((${#only[@]} || quick)); then
-        rifs=$(wanted | awk '{ print $1 }' | sort -u)
-    else
-        rifs=$(for rif in "$work"/suite/*.rif; do basename "$rif" .rif; done)
-    fi
-    for rif in $rifs; do
-        [[ -f $work/suite/$rif.rif ]] || continue
-        (cd "$work/suite" && python3 "$root/scripts/radiance/rif.py" . "$rif.rif" "$work/plan" "$size" "$ad" "$spp") ||
-            echo "rif.py failed on $rif.rif" >"$work/plan/$rif/error"
-    done
 }
 
 # the octree of one rif, as rad builds it (with mkillum's output for illum
