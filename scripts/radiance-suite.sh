@@ -15,6 +15,13 @@
 # font helvet.fnt, which pyradiance lacks (make_font); scenes that need the
 # other missing files (vase.rtm, blinds20c.xml) are "missing input" rows.
 #
+# This file is the driver; the phases, in the order main runs them, are in
+# scripts/radiance/: suite-options.sh (the command line), suite-standins.sh
+# (the copy of the suite, make_sky, make_font), suite-plan.sh (the cases,
+# rif.py's plans), suite-octree.sh (oconv, mkillum), suite-case.sh (rpict,
+# icgrid and imgcmp on one case), suite-report.sh (the table, --check);
+# suite-common.sh has the helpers they share.
+#
 # usage: scripts/radiance-suite.sh [options]
 #   --out FILE      the Markdown table (default out/radiance-suite.md)
 #   --suite DIR     the suite (default ../shared/radiance-tests, or $RADIANCE_SUITE)
@@ -40,10 +47,10 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 . "$root/scripts/radiance/suite-common.sh"
 # shellcheck source=scripts/radiance/suite-options.sh
 . "$root/scripts/radiance/suite-options.sh"
-# shellcheck source=scripts/radiance/suite-plan.sh
-. "$root/scripts/radiance/suite-plan.sh"
 # shellcheck source=scripts/radiance/suite-standins.sh
 . "$root/scripts/radiance/suite-standins.sh"
+# shellcheck source=scripts/radiance/suite-plan.sh
+. "$root/scripts/radiance/suite-plan.sh"
 # shellcheck source=scripts/radiance/suite-octree.sh
 . "$root/scripts/radiance/suite-octree.sh"
 # shellcheck source=scripts/radiance/suite-case.sh
