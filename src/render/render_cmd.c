@@ -407,8 +407,10 @@ static icg_status write_stats(const render_args *a, const icg_scene *scene, cons
         fprintf(fp, "\"%s", i + 1 < a->scene_count ? ", " : "");
     }
     uint64_t total = rs->camera_rays + rs->shadow_rays + rs->diffuse_rays + rs->specular_rays;
-    fprintf(fp, "],\n  \"scene_hash\": \"%016llx\",\n  \"triangles\": %zu,\n  \"quadrics\": %zu,\n",
-            (unsigned long long)icg_scene_hash(scene), icg_scene_triangle_count(scene), icg_scene_quadric_count(scene));
+    fprintf(fp, "],\n  \"scene_hash\": \"%016llx\",\n  \"triangles\": %zu,\n  \"triangles_stored\": %zu,\n"
+                "  \"instances\": %d,\n  \"quadrics\": %zu,\n",
+            (unsigned long long)icg_scene_hash(scene), icg_scene_triangle_count(scene),
+            icg_scene_stored_triangle_count(scene), icg_scene_instance_count(scene), icg_scene_quadric_count(scene));
     fprintf(fp, "  \"width\": %d,\n  \"height\": %d,\n  \"spp\": %d,\n  \"ambient_bounces\": %d,\n  \"threads\": %d,\n",
             w, h, a->render.samples_per_pixel, a->render.ambient_bounces, rs->threads);
     write_cache_stats(fp, cache);

@@ -29,6 +29,38 @@ static icg_status embree_error(RTCDevice dev, const char *what, icg_error *err)
     return icg_error_set(err, ICG_ERR_LIB, "Embree: %s failed (error %d)", what, (int)rtcGetDeviceError(dev));
 }
 
+icg_status icg_triangles_attach(RTCDevice device, icg_scene *g, RTCScene rtc, unsigned *id, icg_error *err)
+{
+    *id = RTC_INVALID_GEOMETRY_ID;
+    if (!g->triangle_count)
+        return ICG_OK;
+    /* Embree reads 16 bytes at the last vertex: pad the shared buffer */
+    float *v = realloc(g->vertices, (g->vertex_count + 2) * 3 * sizeof(float));
+    if (!v)
+        return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
+    g->vertices = v;
+    g->vertex_cap = g->vertex_count + 2;
+    float *vn = realloc(g->vertex_normals, (g->vertex_count + 2) * 3 * sizeof(float));
+    if (!vn)
+        return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
+    g->vertex_normals = vn;
+    float *uv = realloc(g->vertex_uv, (g->vertex_count + 2) * 2 * sizeof(float)); /* the capacity all three share */
+    if (!uv)
+        return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
+    g->vertex_uv = uv;
+    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    if (!geom)
+        return embree_error(device, "rtcNewGeometry(triangles)", err);
+    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g->vertices, 0, 3 * sizeof(float),
+                               g->vertex_count);
+    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, g->triangles, 0,
+                               3 * sizeof(uint32_t), g->triangle_count);
+    rtcCommitGeometry(geom);
+    *id = rtcAttachGeometry(rtc, geom);
+    rtcReleaseGeometry(geom);
+    return ICG_OK;
+}
+
 icg_status icg_scene_build(icg_scene *s, icg_error *err)
 {
     icg_status pst = icg_scene_compile_patterns(s, err);
@@ -51,7 +83,8 @@ icg_status icg_scene_build(icg_scene *s, icg_error *err)
             s->hi[k] = fmaxf(s->hi[k], hi[k]);
         }
     }
-    if (s->vertex_count == 0 && s->quadric_count == 0)
+    icg_instances_bounds(s);
+    if (!(s->lo[0] <= s->hi[0]))
         for (int k = 0; k < 3; k++)
             s->lo[k] = s->hi[k] = 0;
     icg_status st = icg_scene_build_lights(s, err);
@@ -66,28 +99,9 @@ icg_status icg_scene_build(icg_scene *s, icg_error *err)
     if (!s->rtc)
         return embree_error(s->device, "rtcNewScene", err);
     rtcSetSceneBuildQuality(s->rtc, RTC_BUILD_QUALITY_HIGH);
-    if (s->triangle_count) {
-        /* Embree reads 16 bytes at the last vertex: pad the shared buffer */
-        float *v = realloc(s->vertices, (s->vertex_count + 2) * 3 * sizeof(float));
-        if (!v)
-            return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
-        s->vertices = v;
-        s->vertex_cap = s->vertex_count + 2;
-        float *vn = realloc(s->vertex_normals, (s->vertex_count + 2) * 3 * sizeof(float));
-        if (!vn)
-            return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
-        s->vertex_normals = vn;
-        RTCGeometry g = rtcNewGeometry(s->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        if (!g)
-            return embree_error(s->device, "rtcNewGeometry(triangles)", err);
-        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, s->vertices, 0,
-                                   3 * sizeof(float), s->vertex_count);
-        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, s->triangles, 0,
-                                   3 * sizeof(uint32_t), s->triangle_count);
-        rtcCommitGeometry(g);
-        s->triangle_geom = rtcAttachGeometry(s->rtc, g);
-        rtcReleaseGeometry(g);
-    }
+    st = icg_triangles_attach(s->device, s, s->rtc, &s->triangle_geom, err);
+    if (st)
+        return st;
     if (s->quadric_count) {
         RTCGeometry g = rtcNewGeometry(s->device, RTC_GEOMETRY_TYPE_USER);
         if (!g)
@@ -97,48 +111,58 @@ icg_status icg_scene_build(icg_scene *s, icg_error *err)
         s->quadric_geom = rtcAttachGeometry(s->rtc, g);
         rtcReleaseGeometry(g);
     }
+    if ((st = icg_instances_attach(s, err)))
+        return st;
     rtcCommitScene(s->rtc);
     if (rtcGetDeviceError(s->device) != RTC_ERROR_NONE)
         return embree_error(s->device, "building the BVH", err);
     return ICG_OK;
 }
 
-/* Fills hit from an Embree hit; t, geomID, primID, u, v and Ng as Embree gives them. */
-static void fill_hit(const icg_scene *s, const float org[3], const float dir[3], float t, unsigned geom,
-                     unsigned prim, float u, float v, const float ng[3], icg_hit *hit)
+void icg_triangle_fill_hit(const icg_scene *g, unsigned prim, float u, float v, icg_hit *hit)
+{
+    const uint32_t *tv = g->triangles + 3 * prim;
+    for (int k = 0; k < 2; k++)
+        hit->uv[k] = (1 - u - v) * g->vertex_uv[2 * tv[0] + k] + u * g->vertex_uv[2 * tv[1] + k] +
+                     v * g->vertex_uv[2 * tv[2] + k];
+    icg_triangle_geometry(g, prim, hit->geo_normal, NULL);
+    hit->material = g->triangle_material[prim];
+    hit->light = g->triangle_light[prim];
+    hit->flat = !g->triangle_smooth[prim];
+    memcpy(hit->shading_normal, hit->geo_normal, sizeof hit->geo_normal);
+    if (!g->triangle_smooth[prim])
+        return;
+    float w0 = 1 - u - v, n[3], l2 = 0;
+    for (int k = 0; k < 3; k++) {
+        n[k] = w0 * g->vertex_normals[3 * tv[0] + k] + u * g->vertex_normals[3 * tv[1] + k] +
+               v * g->vertex_normals[3 * tv[2] + k];
+        l2 += n[k] * n[k];
+    }
+    if (l2 > 1e-12f) {
+        float l = sqrtf(l2);
+        float sign = n[0] * hit->geo_normal[0] + n[1] * hit->geo_normal[1] + n[2] * hit->geo_normal[2] < 0
+                         ? -1.0f : 1.0f; /* keep the shading normal on the defined side */
+        for (int k = 0; k < 3; k++)
+            hit->shading_normal[k] = sign * n[k] / l;
+    }
+}
+
+/* Fills hit from an Embree hit; t, instance and geometry IDs, primID, u, v
+ * and Ng as Embree gives them. */
+static void fill_hit(const icg_scene *s, const float org[3], const float dir[3], float t, unsigned inst,
+                     unsigned geom, unsigned prim, float u, float v, const float ng[3], icg_hit *hit)
 {
     hit->t = t;
     for (int k = 0; k < 3; k++)
         hit->pos[k] = org[k] + t * dir[k];
     hit->geom_id = geom;
     hit->prim_id = prim;
-    hit->flat = geom == s->triangle_geom && !s->triangle_smooth[prim];
     hit->uv[0] = hit->uv[1] = 0;
-    if (geom == s->triangle_geom) {
-        const uint32_t *tv = s->triangles + 3 * prim;
-        for (int k = 0; k < 2; k++)
-            hit->uv[k] = (1 - u - v) * s->vertex_uv[2 * tv[0] + k] + u * s->vertex_uv[2 * tv[1] + k] +
-                         v * s->vertex_uv[2 * tv[2] + k];
-        icg_triangle_geometry(s, prim, hit->geo_normal, NULL);
-        hit->material = s->triangle_material[prim];
-        hit->light = s->triangle_light[prim];
-        memcpy(hit->shading_normal, hit->geo_normal, sizeof hit->geo_normal);
-        if (s->triangle_smooth[prim]) {
-            const uint32_t *vi = s->triangles + 3 * prim;
-            float w0 = 1 - u - v, n[3], l2 = 0;
-            for (int k = 0; k < 3; k++) {
-                n[k] = w0 * s->vertex_normals[3 * vi[0] + k] + u * s->vertex_normals[3 * vi[1] + k] +
-                       v * s->vertex_normals[3 * vi[2] + k];
-                l2 += n[k] * n[k];
-            }
-            if (l2 > 1e-12f) {
-                float l = sqrtf(l2);
-                float sign = n[0] * hit->geo_normal[0] + n[1] * hit->geo_normal[1] + n[2] * hit->geo_normal[2] < 0
-                                 ? -1.0f : 1.0f; /* keep the shading normal on the defined side */
-                for (int k = 0; k < 3; k++)
-                    hit->shading_normal[k] = sign * n[k] / l;
-            }
-        }
+    hit->flat = false;
+    if (inst != RTC_INVALID_GEOMETRY_ID) {
+        icg_instance_fill_hit(s, inst, prim, u, v, hit);
+    } else if (geom == s->triangle_geom) {
+        icg_triangle_fill_hit(s, prim, u, v, hit);
     } else {
         memcpy(hit->geo_normal, ng, 3 * sizeof(float));
         memcpy(hit->shading_normal, ng, 3 * sizeof(float));
@@ -168,7 +192,7 @@ bool icg_scene_intersect(const icg_scene *s, const float org[3], const float dir
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
         return false;
     float ng[3] = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
-    fill_hit(s, org, dir, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, ng, hit);
+    fill_hit(s, org, dir, rh.ray.tfar, rh.hit.instID[0], rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, ng, hit);
     return true;
 }
 
@@ -189,12 +213,20 @@ bool icg_scene_occluded(const icg_scene *s, const float org[3], const float dir[
     return r.tfar < 0;
 }
 
+/* Coherent packets traverse together, except with instances: there Embree
+ * 3.13.5's coherent path never returned from rtcOccluded16 (shadow rays from
+ * a point beside a wall towards a lamp, mesh.rif of Radiance's suite). */
+static enum RTCIntersectContextFlags packet_flags(const icg_scene *s)
+{
+    return s->instance_count ? RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT : RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+}
+
 void icg_scene_intersect_packet(const icg_scene *s, int count, const float (*org)[3], const float (*dir)[3],
                                 float tnear, float tfar, icg_hit *hits, bool *found)
 {
     struct RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    ctx.flags = packet_flags(s);
     _Alignas(32) struct RTCRayHit8 rh;
     _Alignas(32) int valid[8];
     for (int i = 0; i < 8; i++) {
@@ -217,7 +249,7 @@ void icg_scene_intersect_packet(const icg_scene *s, int count, const float (*org
         if (!found[i])
             continue;
         float ng[3] = {rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]};
-        fill_hit(s, org[i], dir[i], rh.ray.tfar[i], rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i],
+        fill_hit(s, org[i], dir[i], rh.ray.tfar[i], rh.hit.instID[0][i], rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i],
                  rh.hit.v[i], ng, &hits[i]);
     }
 }
@@ -227,7 +259,7 @@ void icg_scene_occluded_packet(const icg_scene *s, int count, const float org[3]
 {
     struct RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    ctx.flags = packet_flags(s);
     _Alignas(64) struct RTCRay16 r;
     _Alignas(64) int valid[ICG_SHADOW_PACKET];
     for (int i = 0; i < ICG_SHADOW_PACKET; i++) {

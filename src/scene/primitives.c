@@ -469,6 +469,7 @@ static const char *const material_types[] = {"plastic",    "metal",     "plastic
                                              NULL};
 static const char *const surface_types[] = {"polygon", "sphere", "bubble", "ring", "cylinder", "tube",
                                             "cone", "cup", "source", "mesh", "instance", NULL};
+bool icg_surface_type(const char *type) { return is_one_of(type, surface_types); }
 /* Radiance types icgrid knows of but does not render: a clearer message than "unknown". */
 static const char *const unsupported_types[] = {
     "plasfunc", "metfunc",

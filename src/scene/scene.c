@@ -185,7 +185,7 @@ icg_status icg_scene_load_with(icg_scene **out, const char *const *files, int fi
         else
             st = icg_parse_file(s, f, &identity, 0, err);
     }
-    if (!st && s->triangle_count == 0 && s->quadric_count == 0 && s->distant_count == 0)
+    if (!st && s->triangle_count == 0 && s->quadric_count == 0 && s->distant_count == 0 && s->instance_count == 0)
         st = icg_error_set(err, ICG_ERR_INPUT, "%s: the scene has no surfaces", files[0]);
     if (!st)
         st = icg_scene_build(s, err);
@@ -213,6 +213,7 @@ void icg_scene_free(icg_scene *s)
         free(s->patterns[i].text);
     }
     icg_scene_free_patterns(s);
+    icg_instances_free(s);
     free(s->patterns);
     free(s->modifiers);
     free(s->vertices);
@@ -248,7 +249,12 @@ const icg_distant *icg_scene_distants(const icg_scene *s, int *count)
     return s->distants;
 }
 
-size_t icg_scene_triangle_count(const icg_scene *s) { return s->triangle_count; }
+size_t icg_scene_triangle_count(const icg_scene *s) { return s->triangle_count + icg_instances_triangle_count(s); }
+size_t icg_scene_stored_triangle_count(const icg_scene *s)
+{
+    return s->triangle_count + icg_prototypes_triangle_count(s);
+}
+int icg_scene_instance_count(const icg_scene *s) { return s->instance_count; }
 size_t icg_scene_quadric_count(const icg_scene *s) { return s->quadric_count; }
 uint64_t icg_scene_hash(const icg_scene *s) { return s->hash; }
 void *icg_scene_embree(const icg_scene *s) { return s->rtc; }

@@ -222,7 +222,12 @@ const icg_mirror *icg_scene_mirrors(const icg_scene *scene, int *count);
 bool icg_scene_hit_on_mirror(const icg_scene *scene, int mirror, const icg_hit *hit);
 /* A point on mirror `mirror` for u1, u2, u3 in [0, 1), uniform by area. */
 void icg_mirror_sample(const icg_scene *scene, int mirror, float u1, float u2, float u3, float pos[3]);
+/* Triangles in the scene, each placement of a mesh or an octree counted;
+ * those stored (placements share theirs); and the placements (Embree
+ * instances). */
 size_t icg_scene_triangle_count(const icg_scene *scene);
+size_t icg_scene_stored_triangle_count(const icg_scene *scene);
+int icg_scene_instance_count(const icg_scene *scene);
 size_t icg_scene_quadric_count(const icg_scene *scene);
 /* Axis-aligned bounds of all finite geometry. */
 void icg_scene_bounds(const icg_scene *scene, float lo[3], float hi[3]);

@@ -8,12 +8,13 @@
 #include "scene.h"
 
 #define ICG_XFORM_NAME_MAX 256
+#define ICG_SCENE_PATH_MAX 4096
 
 /* What the enclosing !xform commands do to the primitives read under them:
  * an affine transform (world = m * local) plus what the parser needs to
  * transform radii and orientation, and xform's renaming options. */
 typedef struct {
-    float m[4][4];       /* column-major (cglm mat4): m[col][row] */
+    _Alignas(16) float m[4][4]; /* column-major (cglm mat4): m[col][row]; aligned as cglm's SIMD code needs */
     float scale;         /* uniform scale factor, > 0 (xform allows only uniform scale) */
     bool mirrored;       /* determinant < 0: polygon vertex order is reversed */
     bool inverted;       /* xform -I: surfaces turned inside out (polygons reversed, spheres
@@ -32,6 +33,29 @@ typedef struct {
 } icg_modifier_name;
 
 typedef struct icg_compiled_pattern icg_compiled_pattern;
+
+/* Geometry shared between placements (instances.c): the triangles of one
+ * mesh or octree file in its own coordinates, kept in an icg_scene used only
+ * for its vertex and triangle arrays (so the same builders fill it), whose
+ * triangle_material holds material slots: the file's materials by position
+ * (own_materials), or one slot, the placing primitive's modifier. */
+typedef struct {
+    char path[ICG_SCENE_PATH_MAX];
+    bool own_materials;
+    icg_scene *geometry;
+    int slot_count;
+    unsigned char *slot_used;   /* slots some triangle uses */
+    bool shareable;             /* false when a triangle's material is named from outside the file */
+    RTCScene rtc;               /* its BVH, which every placement instances */
+    float lo[3], hi[3];         /* bounds in its own coordinates */
+} icg_prototype;
+
+/* One placement of a prototype: an Embree instance. */
+typedef struct {
+    int prototype;
+    icg_xform xf;               /* its coordinates -> world */
+    int *material;              /* slot -> the scene's material for this placement */
+} icg_instance;
 
 struct icg_scene {
     RTCDevice device;
@@ -75,6 +99,13 @@ struct icg_scene {
     int name_spaces;            /* private name spaces made so far (meshes' and instances' materials) */
     int instance_depth;         /* instances being read inside one another */
     unsigned triangle_geom, quadric_geom;   /* Embree geometry IDs, RTC_INVALID_GEOMETRY_ID if none */
+
+    icg_prototype *prototypes;  /* shared geometry of meshes and octrees placed (instances.c) */
+    int prototype_count, prototype_cap;
+    icg_instance *instances;
+    int instance_count, instance_cap;
+    int *geom_instance;         /* Embree geometry ID -> instance, or -1 */
+    unsigned geom_instance_count;
 };
 
 /* Builders; each returns ICG_ERR_NOMEM on allocation failure. */
@@ -121,7 +152,6 @@ icg_status icg_instance_load(icg_scene *s, const char *path, const icg_xform *xf
 icg_status icg_mesh_load(icg_scene *s, const char *path, const icg_xform *xf, int material,
                          icg_error *err);
 
-#define ICG_SCENE_PATH_MAX 4096
 #define ICG_SCENE_MAX_DEPTH 32   /* nesting of !xform includes */
 
 /* Reads a whole file into a NUL-terminated buffer the caller frees. */
@@ -138,6 +168,10 @@ icg_status icg_scene_hash_file(icg_scene *s, const char *path, icg_error *err);
 
 /* Reads a whole file and adds its bytes to the scene hash. */
 icg_status icg_scene_read_file(icg_scene *s, const char *path, char **text, size_t *len, icg_error *err);
+
+/* Whether a Radiance type is a surface (polygon, sphere, ..., mesh, instance,
+ * source) rather than a modifier. */
+bool icg_surface_type(const char *type);
 
 /* Adds one parsed primitive; `file`, `line` locate it for messages and `dir`
  * is where its relative file names (meshes) are resolved. */
@@ -190,6 +224,33 @@ icg_status icg_scene_build(icg_scene *s, icg_error *err);
 icg_status icg_scene_build_lights(icg_scene *s, icg_error *err);
 /* Unit geometric normal (right-hand rule) and area of triangle t; area may be NULL. */
 void icg_triangle_geometry(const icg_scene *s, size_t t, float n[3], float *area);
+
+/* Embree geometry of g's triangles (vertex buffer padded as Embree needs),
+ * attached to rtc; nothing when g has none (id: RTC_INVALID_GEOMETRY_ID). */
+icg_status icg_triangles_attach(RTCDevice device, icg_scene *g, RTCScene rtc, unsigned *id, icg_error *err);
+/* The hit's normals, (u, v), flat, material and light from triangle prim of
+ * g at barycentrics u, v, in g's coordinates. */
+void icg_triangle_fill_hit(const icg_scene *g, unsigned prim, float u, float v, icg_hit *hit);
+
+/* Shared geometry (instances.c). icg_prototype_find gives the prototype of
+ * a file read with or without its own materials, or -1; icg_prototype_add
+ * makes an empty one (fill its geometry, then icg_prototype_mark_slots). */
+int icg_prototype_find(const icg_scene *s, const char *path, bool own_materials);
+icg_status icg_prototype_add(icg_scene *s, const char *path, bool own_materials, int slot_count, int *index,
+                             icg_error *err);
+void icg_prototype_mark_slots(icg_prototype *p);
+/* Whether a placement with these slot materials can share the prototype:
+ * not when a slot it uses is an emitter or a mirror (the light table and the
+ * virtual sources need those in world space: they are copied instead). */
+bool icg_prototype_can_place(const icg_scene *s, const icg_prototype *p, const int *material);
+/* Places a prototype; takes `material` (slot -> material, malloc'd) in every case. */
+icg_status icg_instance_add(icg_scene *s, int prototype, const icg_xform *xf, int *material, icg_error *err);
+void icg_instances_bounds(icg_scene *s);          /* grows the scene's bounds by every placement */
+icg_status icg_instances_attach(icg_scene *s, icg_error *err); /* their BVHs and Embree instances */
+void icg_instance_fill_hit(const icg_scene *s, unsigned inst_geom, unsigned prim, float u, float v, icg_hit *hit);
+size_t icg_instances_triangle_count(const icg_scene *s);  /* triangles placed, each placement counted */
+size_t icg_prototypes_triangle_count(const icg_scene *s); /* triangles stored for them */
+void icg_instances_free(icg_scene *s);
 
 /* Quadric intersection and area sampling (quadric.c). */
 void icg_quadric_attach(icg_scene *s, RTCGeometry geom);
