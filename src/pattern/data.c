@@ -198,3 +198,29 @@ double icg_data_value(const icg_data *d, const double *pt)
     }
     return sum;
 }
+
+void icg_data_vector(const icg_data *d, const double *pt, double *out)
+{
+    /* multilinear over the leading dimensions, the last one whole */
+    int lead = d->dims - 1, count = d->dim[lead].count;
+    int index[ICG_DATA_MAX_DIMS];
+    double w[ICG_DATA_MAX_DIMS][2];
+    for (int k = 0; k < lead; k++)
+        cell(&d->dim[k], pt[k], &index[k], &w[k][0], &w[k][1]);
+    for (int j = 0; j < count; j++)
+        out[j] = 0;
+    for (int corner = 0; corner < 1 << lead; corner++) {
+        double weight = 1;
+        long offset = 0;
+        for (int k = 0; k < lead; k++) {
+            int bit = corner >> k & 1;
+            weight *= w[k][bit];
+            offset = offset * d->dim[k].count + index[k] + bit;
+        }
+        if (weight == 0)
+            continue;
+        const float *v = d->values + offset * count;
+        for (int j = 0; j < count; j++)
+            out[j] += weight * v[j];
+    }
+}

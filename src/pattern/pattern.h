@@ -1,6 +1,8 @@
 /* pattern: what Radiance's patterns, textures and mixtures need besides the
  * function language: data files (a grid of values interpolated over up to
- * six coordinates, for brightdata, colordata and light distributions), and
+ * six coordinates, for brightdata, colordata and light distributions),
+ * spectra and hyperspectral pictures (spectrum, specfile, specfunc, specdata,
+ * specpict) turned to RGB, and
  * polygon fonts and the text laid out in them (brighttext, colortext,
  * mixtext). */
 #ifndef ICG_PATTERN_H
@@ -37,6 +39,58 @@ void icg_data_free(icg_data *data);
  * points; past the grid it extrapolates for one division and then falls
  * off as 1/distance, as Radiance's does. */
 double icg_data_value(const icg_data *data, const double *pt);
+
+/* For a grid of two or more dimensions: the values along the last
+ * dimension (dim[dims-1].count of them, into out) at pt over the others
+ * (dims-1 coordinates), interpolated as icg_data_value does: what
+ * icg_data_value gives at each grid point of the last dimension. */
+void icg_data_vector(const icg_data *data, const double *pt, double *out);
+
+/* ---- Spectra: Radiance 6's spectral patterns in its RGB mode (spectrum.c) ----
+ *
+ * A spectrum is `n` values of uniform bands from wavelength wl0 to wl1 (nm,
+ * either order; values[0] is the band at the wl0 end). Radiance's RGB mode
+ * sees 380..780 nm, at most 24 bands at a time. */
+#define ICG_SPECTRUM_WL_SHORT 380.0
+#define ICG_SPECTRUM_WL_LONG 780.0
+#define ICG_SPECTRUM_MAX_BANDS 24
+
+/* Whether wl0..wl1 overlaps 380..780 nm. */
+bool icg_spectrum_visible(double wl0, double wl1);
+
+/* Resamples n uniform bands over swl0..swl1 onto m over dwl0..dwl1 (each
+ * range in either order, the first value at its first end): each new band
+ * is the mean of the old over it, zero where there is none, so the
+ * integral over the overlap is kept. */
+void icg_spectrum_resample(const double *src, int n, double swl0, double swl1, double *dst, int m, double dwl0,
+                           double dwl1);
+
+/* CIE 1931 XYZ of n bands over wl0..wl1, with band edges at whole nm
+ * rounded down (as Radiance takes them), scaled so that an equal-energy
+ * spectrum of 1 over the whole visible gives 1, 1, 1. */
+void icg_spectrum_xyz(const double *bands, int n, double wl0, double wl1, double xyz[3]);
+
+/* XYZ to Radiance's RGB (primaries (0.640, 0.330), (0.290, 0.600), (0.150,
+ * 0.060), equal-energy white), a negative channel desaturated toward the
+ * grey of the same Y until it is 0 (black for a negative Y). */
+void icg_xyz_to_rgb(const double xyz[3], double rgb[3]);
+
+/* The RGB of a spectrum as Radiance 6 makes it in RGB mode: integrated as it
+ * is when wl0 > wl1 and n <= 24, else resampled first onto bands over 380..780
+ * (n * 400 / |wl1 - wl0| of them, rounded up, 3 to 24); three bands are R, G,
+ * B as they are. */
+void icg_spectrum_to_rgb(const double *values, int n, double wl0, double wl1, double rgb[3]);
+
+/* Reads a hyperspectral picture (Radiance 6's .hsr: a header with
+ * FORMAT=Radiance_spectra, NCOMP=N (4 to 24) and WAVELENGTH_SPLITS= long
+ * .. short, the resolution -Y rows +X columns, then per pixel N bytes and
+ * a common exponent) as a grid of three dimensions as Radiance's getspec
+ * makes it: rows from the bottom, columns from the left (the shorter side
+ * spans 0..1, the longer its aspect, pixel aspect included), then the N
+ * bands from the longest wavelength, at their centres. *wl gets the
+ * picture's wavelength range, long then short. Errors name the file and the
+ * header line. */
+icg_status icg_hyperspectral_load(const char *path, icg_data **data, double wl[2], icg_error *err);
 
 /* ---- Fonts: Radiance's polygon font files (helvet.fnt, ...) ---- */
 
