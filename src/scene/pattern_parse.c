@@ -1,11 +1,14 @@
 /* pattern_parse.c: reads Radiance's pattern and texture primitives
- * (brightfunc, colorfunc, brightdata, colordata, colorpict, texfunc) into
+ * (brightfunc, colorfunc, brightdata, colordata, colorpict, texfunc, the
+ * text patterns, and Radiance 6's spectra: spectrum, specfile, specfunc,
+ * specdata, specpict) into
  * icg_pattern: which string arguments are expressions, which name files,
  * where the transform starts, and the world-to-pattern transform (the
  * inverse of the enclosing xforms after the pattern's own transform, which
  * is what Radiance's xform writes into the arguments). Compiling the
  * expressions waits until the whole scene is read (patterns.c), since a
  * definition may come later. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -36,10 +39,16 @@ static const pattern_syntax syntaxes[] = {
     {"mixfunc", ICG_PATTERN_MIXFUNC, true, 1, 0, false, false},
     {"mixdata", ICG_PATTERN_MIXDATA, true, 0, 1, true, true},
     {"mixpict", ICG_PATTERN_MIXPICT, true, 0, 1, true, true},
+    /* a function of wavelength (specfunc), of (value, wavelength) (specdata, specpict) */
+    {"specfunc", ICG_PATTERN_SPECFUNC, false, 0, 0, true, false},
+    {"specdata", ICG_PATTERN_SPECDATA, false, 0, 1, true, true},
+    {"specpict", ICG_PATTERN_SPECPICT, false, 0, 1, true, true},
 };
 #define SYNTAX_COUNT ((int)(sizeof syntaxes / sizeof syntaxes[0]))
 
 static const char *const text_types[] = {"brighttext", "colortext", "mixtext"};
+/* constant spectra: the reals, or a data file, and nothing else */
+static const char *const constant_spectra[] = {"spectrum", "specfile"};
 
 bool icg_pattern_type_known(const char *type)
 {
@@ -48,6 +57,9 @@ bool icg_pattern_type_known(const char *type)
             return true;
     for (int i = 0; i < 3; i++)
         if (!strcmp(type, text_types[i]))
+            return true;
+    for (int i = 0; i < 2; i++)
+        if (!strcmp(type, constant_spectra[i]))
             return true;
     return false;
 }
@@ -199,6 +211,44 @@ static icg_status parse_text(icg_scene *s, icg_pattern *p, const char *type, int
     return add_mixture(s, p, operand, err);
 }
 
+/* spectrum (no strings; reals nmA nmB and 3 or more values, the first at
+ * nmA) and specfile (one string, the data file of one dimension over
+ * wavelength; no reals needed): a colour that does not change, computed
+ * when the scene is compiled (patterns.c). Neither has a transform. */
+static icg_status parse_constant_spectrum(icg_scene *s, icg_pattern *p, const char *type, int nstr,
+                                          const char *const *strs, const char *dir, icg_error *err)
+{
+    icg_status st;
+    if (!strcmp(type, "spectrum")) {
+        p->type = ICG_PATTERN_SPECTRUM;
+        if (nstr)
+            return icg_error_set(err, ICG_ERR_INPUT, "takes no string arguments, got %d", nstr);
+        if (p->arg_count < 5)
+            return icg_error_set(err, ICG_ERR_INPUT, "needs at least 5 real arguments (nmA nmB and 3 or more "
+                                 "values), got %d", p->arg_count);
+        double a = p->args[0], b = p->args[1];
+        double half = 0.5 * (b - a) / (p->arg_count - 3); /* the values are at their bands' centres */
+        if (!(a != b) || !isfinite(a) || !isfinite(b))
+            return icg_error_set(err, ICG_ERR_INPUT, "its wavelengths nmA %g and nmB %g must differ", a, b);
+        if (!icg_spectrum_visible(a - half, b + half))
+            return icg_error_set(err, ICG_ERR_INPUT, "its wavelengths %g to %g nm miss 380 to 780 nm, all that "
+                                 "Radiance's RGB sees", fmin(a, b) - fabs(half), fmax(a, b) + fabs(half));
+    } else {
+        p->type = ICG_PATTERN_SPECFILE;
+        if (nstr != 1)
+            return icg_error_set(err, ICG_ERR_INPUT, "needs exactly one string argument, its data file, got %d",
+                                 nstr);
+        if ((st = find_file(dir, strs[0], p->files[0], sizeof p->files[0], err)) ||
+            (st = icg_scene_hash_file(s, p->files[0], err)))
+            return st;
+    }
+    icg_xform identity;
+    icg_xform_identity(&identity);
+    if ((st = pattern_transform(p, NULL, 0, &identity, err)))
+        return st;
+    return icg_scene_add_pattern(s, p, err);
+}
+
 icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, int modifier, int nstr,
                              const char *const *strs, int nreal, const double *reals, const char *file, int line,
                              const char *dir, const icg_xform *xf, icg_error *err)
@@ -220,6 +270,10 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
         else
             memcpy(p->args, reals, (size_t)nreal * sizeof *p->args);
         p->arg_count = nreal;
+    }
+    if (!syn && !st && (!strcmp(type, "spectrum") || !strcmp(type, "specfile"))) {
+        st = parse_constant_spectrum(s, p, type, nstr, strs, dir, err);
+        goto done;
     }
     if (!syn) { /* a text */
         if (!st && !strcmp(type, "mixtext") && modifier >= 0)
@@ -255,7 +309,7 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
                                        syn->data_files > 1 ? "s" : "");
     if (!st && at >= nstr)
         st = icg_error_set(err, ICG_ERR_INPUT, "needs the .cal file (or '.') after %s",
-                           syn->leading_exprs ? "its expressions" : "its files");
+                           syn->leading_exprs ? "its expressions" : syn->data_files ? "its files" : "its function");
     if (!st && strcmp(strs[at], ".") != 0) {
         /* found now, as data files are, so its bytes join the scene's hash */
         char found[sizeof p->calfile];
@@ -271,13 +325,22 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
         else if (!(p->expr[p->expr_count++] = strdup(strs[at++])))
             st = icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
     }
-    if (!st && (syn->kind == ICG_PATTERN_COLORPICT || syn->kind == ICG_PATTERN_MIXPICT) && p->expr_count != 2)
+    if (!st && (syn->kind == ICG_PATTERN_COLORPICT || syn->kind == ICG_PATTERN_MIXPICT ||
+                syn->kind == ICG_PATTERN_SPECPICT) && p->expr_count != 2)
         st = icg_error_set(err, ICG_ERR_INPUT, "%s needs two coordinate expressions (u and v), got %d", type,
                            p->expr_count);
     if (!st && at < nstr && !starts_transform(strs[at]))
         st = icg_error_set(err, ICG_ERR_INPUT, "unexpected argument '%s' where a transform may start", strs[at]);
     if (!st)
         st = pattern_transform(p, strs + at, nstr - at, xf, err);
+    if (!st && syn->kind == ICG_PATTERN_SPECFUNC) { /* wlmin wlmax, in either order, then the function's own */
+        if (p->arg_count < 2)
+            st = icg_error_set(err, ICG_ERR_INPUT, "needs at least 2 real arguments (its wavelength range), got %d",
+                               p->arg_count);
+        else if (!icg_spectrum_visible(p->args[0], p->args[1]) || p->args[0] == p->args[1])
+            st = icg_error_set(err, ICG_ERR_INPUT, "its wavelengths %g to %g nm miss 380 to 780 nm, all that "
+                               "Radiance's RGB sees", p->args[0], p->args[1]);
+    }
     for (int k = 0; !st && k < 3 && p->files[k][0]; k++) /* what it reads is part of the scene */
         st = icg_scene_hash_file(s, p->files[k], err);
     if (!st && syn->mixture)

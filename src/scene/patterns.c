@@ -1,9 +1,10 @@
 /* patterns.c: the scene's patterns and textures, compiled once the whole
  * scene is read (every .cal file in the context of its name, as Radiance's
  * func.c loads them; the data files; the pictures as grids of their
- * pixels), then evaluated per hit: the channels Radiance gives a function
- * (Dx..Dz, Nx..Nz, Px..Pz in the pattern's coordinates, T, Rdot, S, ...)
- * and the pattern's real arguments. */
+ * pixels; the hyperspectral pictures; the constant spectra turned to RGB),
+ * then evaluated per hit: the channels Radiance gives a function (Dx..Dz,
+ * Nx..Nz, Px..Pz in the pattern's coordinates, T, Rdot, S, ...) and the
+ * pattern's real arguments. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,7 +19,78 @@ struct icg_compiled_pattern {
     bool func_of_three[3];  /* a function of r, g, b together (Radiance: when it takes 3 arguments) */
     icg_data *data[3];      /* brightdata: [0]; colordata and colorpict: r, g, b */
     icg_text *text;         /* text patterns */
+    double rgb[3];          /* spectrum, specfile: their colour */
+    double wl[2];           /* specfunc: the range sampled (short, long); specpict: the picture's (long, short) */
+    int bands;              /* specfunc: the number of bands sampled */
+    double band_step;       /* specfunc: their width, nm */
 };
+
+/* specdata: at most this many wavelengths in its data file (a spectrum per hit on the stack) */
+#define SPECDATA_MAX_WAVELENGTHS 1024
+
+/* specfunc's sub-samples per band: Radiance jitters one sample in the
+ * middle 90% of each band (frandom), so a frame's colours would flicker;
+ * icgrid takes the mean of this many samples evenly over that middle 90%
+ * instead, which is what Radiance's value is on average. */
+#define SPECFUNC_SUBSAMPLES 8
+
+/* spectrum and specfile: their colour, once. */
+static icg_status constant_spectrum(const icg_pattern *p, icg_compiled_pattern *c, icg_error *err)
+{
+    if (p->type == ICG_PATTERN_SPECTRUM) { /* nmA nmB v1 .. vn: values at band centres from nmA to nmB */
+        int n = p->arg_count - 2;
+        double half = 0.5 * (p->args[1] - p->args[0]) / (n - 1);
+        icg_spectrum_to_rgb(p->args + 2, n, p->args[0] - half, p->args[1] + half, c->rgb);
+        return ICG_OK;
+    }
+    icg_data *d = NULL;
+    icg_status st = icg_data_load(p->files[0], &d, err);
+    if (st)
+        return st;
+    if (d->dims != 1) {
+        icg_data_free(d);
+        return icg_error_set(err, ICG_ERR_INPUT, "%s: specfile's data file has one dimension (wavelength), this has %d",
+                             p->files[0], d->dims);
+    }
+    /* its values at even steps over its range, each the centre of a band (a
+       file that lists its points: twice as many steps, as Radiance 6 means to) */
+    const icg_data_dim *dim = &d->dim[0];
+    int n = dim->points ? 2 * dim->count : dim->count;
+    double step = dim->size / (n - 1), lo = dim->origin - 0.5 * step, hi = dim->origin + dim->size + 0.5 * step;
+    if (!icg_spectrum_visible(lo, hi)) {
+        icg_data_free(d);
+        return icg_error_set(err, ICG_ERR_INPUT, "%s: its wavelengths %g to %g nm miss 380 to 780 nm, all that "
+                             "Radiance's RGB sees", p->files[0], fmin(lo, hi), fmax(lo, hi));
+    }
+    double *v = malloc((size_t)n * sizeof *v);
+    if (!v) {
+        icg_data_free(d);
+        return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
+    }
+    for (int i = 0; i < n; i++) {
+        double wl = dim->origin + i * step;
+        v[i] = icg_data_value(d, &wl);
+    }
+    icg_spectrum_to_rgb(v, n, lo, hi, c->rgb);
+    free(v);
+    icg_data_free(d);
+    return ICG_OK;
+}
+
+/* specfunc's bands: as Radiance 6, the range clipped to 380..780, in 24
+ * bands or bands of 400/12 nm where those are wider. */
+static void specfunc_bands(const icg_pattern *p, icg_compiled_pattern *c)
+{
+    double lo = fmax(fmin(p->args[0], p->args[1]), ICG_SPECTRUM_WL_SHORT);
+    double hi = fmin(fmax(p->args[0], p->args[1]), ICG_SPECTRUM_WL_LONG);
+    double step = fmax((hi - lo) / ICG_SPECTRUM_MAX_BANDS, (ICG_SPECTRUM_WL_LONG - ICG_SPECTRUM_WL_SHORT) / 12);
+    c->wl[0] = lo;
+    c->wl[1] = hi;
+    c->band_step = step;
+    c->bands = (int)((hi - lo) / step + 0.1);
+    if (c->bands < 1)
+        c->bands = 1;
+}
 
 /* A picture as Radiance's getpict makes it a data grid: rows from the
  * bottom, columns from the left, the shorter side spanning 0..1 and the
@@ -106,7 +178,13 @@ static icg_status compile_one(icg_scene *s, const icg_pattern *p, icg_compiled_p
             params = icg_cal_params(s->cal, p->funcs[k]);
         c->func_of_three[k] = params >= 3;
     }
-    if (!st && (p->type == ICG_PATTERN_COLORPICT || p->type == ICG_PATTERN_MIXPICT))
+    if (!st && (p->type == ICG_PATTERN_SPECTRUM || p->type == ICG_PATTERN_SPECFILE))
+        st = constant_spectrum(p, c, err);
+    else if (!st && p->type == ICG_PATTERN_SPECFUNC)
+        specfunc_bands(p, c);
+    else if (!st && p->type == ICG_PATTERN_SPECPICT)
+        st = icg_hyperspectral_load(p->files[0], &c->data[0], c->wl, err);
+    else if (!st && (p->type == ICG_PATTERN_COLORPICT || p->type == ICG_PATTERN_MIXPICT))
         st = picture_data(p->files[0], c->data, err);
     else
         for (int k = 0; !st && k < 3 && p->files[k][0]; k++)
@@ -116,6 +194,27 @@ static icg_status compile_one(icg_scene *s, const icg_pattern *p, icg_compiled_p
     if (!st && data && dims != p->expr_count)
         st = icg_error_set(err, ICG_ERR_INPUT, "%s: its data file has %d dimension%s but %d coordinate%s given",
                            p->files[0], dims, dims == 1 ? "" : "s", p->expr_count, p->expr_count == 1 ? " is" : "s are");
+    if (!st && p->type == ICG_PATTERN_SPECDATA) { /* coordinates, then wavelength */
+        const icg_data_dim *w = &c->data[0]->dim[dims - 1];
+        double step = w->size / (w->count - 1);
+        if (dims < 2)
+            st = icg_error_set(err, ICG_ERR_INPUT, "%s: specdata's data file needs 2 or more dimensions, the last "
+                               "wavelength; it has 1", p->files[0]);
+        else if (dims - 1 != p->expr_count)
+            st = icg_error_set(err, ICG_ERR_INPUT, "%s: its data file has %d dimensions, so %d coordinate%s before "
+                               "wavelength, but %d %s given", p->files[0], dims, dims - 1, dims == 2 ? "" : "s",
+                               p->expr_count, p->expr_count == 1 ? "is" : "are");
+        else if (w->count > SPECDATA_MAX_WAVELENGTHS)
+            st = icg_error_set(err, ICG_ERR_INPUT, "%s: %d wavelengths, more than %d", p->files[0], w->count,
+                               SPECDATA_MAX_WAVELENGTHS);
+        else if (!icg_spectrum_visible(w->origin - 0.5 * step, w->origin + w->size + 0.5 * step))
+            st = icg_error_set(err, ICG_ERR_INPUT, "%s: its wavelengths %g to %g nm (its last dimension) miss 380 to "
+                               "780 nm, all that Radiance's RGB sees", p->files[0],
+                               fmin(w->origin, w->origin + w->size), fmax(w->origin, w->origin + w->size));
+    }
+    if (!st && p->type == ICG_PATTERN_SPECPICT && !icg_spectrum_visible(c->wl[0], c->wl[1]))
+        st = icg_error_set(err, ICG_ERR_INPUT, "%s: its wavelengths %g to %g nm miss 380 to 780 nm, all that "
+                           "Radiance's RGB sees", p->files[0], c->wl[1], c->wl[0]);
     for (int k = 1; !st && p->type == ICG_PATTERN_COLORDATA && k < 3; k++)
         if (c->data[k]->dims != dims)
             st = icg_error_set(err, ICG_ERR_INPUT, "%s and %s have different dimensions", p->files[0], p->files[k]);
@@ -231,6 +330,58 @@ double icg_scene_mixture_coefficient(const icg_scene *s, const icg_material *mix
 static void apply_chain(const icg_scene *s, int pattern, const icg_pattern_ray *ray, icg_cal_state *state,
                         float color[3], float pert[3], int depth);
 
+/* specfunc: the function of wavelength, band by band from the short end, each
+ * band the mean of SPECFUNC_SUBSAMPLES values over its middle 90%. */
+static void spectral_function(const icg_scene *s, const icg_compiled_pattern *c, icg_cal_state *state,
+                              const icg_cal_env *env, double rgb[3])
+{
+    double v[ICG_SPECTRUM_MAX_BANDS];
+    double lo = c->wl[0], hi = c->wl[1], step = c->band_step;
+    int n = c->bands;
+    for (int i = 0; i < n; i++) {
+        double centre = hi - (n - i - 0.5) * step, sum = 0;
+        for (int j = 0; j < SPECFUNC_SUBSAMPLES; j++) {
+            double wl = centre + 0.9 * step * ((j + 0.5) / SPECFUNC_SUBSAMPLES - 0.5);
+            sum += icg_cal_call(s->cal, c->func[0], &wl, 1, state, env);
+        }
+        v[i] = sum / SPECFUNC_SUBSAMPLES;
+    }
+    icg_spectrum_to_rgb(v, n, lo, hi, rgb);
+}
+
+/* specdata and specpict: the spectrum at the coordinates (specpict: u, v),
+ * then the function of (value, wavelength) at each wavelength of the data. */
+static void spectral_data(const icg_scene *s, const icg_pattern *p, const icg_compiled_pattern *c,
+                          icg_cal_state *state, const icg_cal_env *env, double rgb[3])
+{
+    const icg_data *d = c->data[0];
+    double pt[ICG_DATA_MAX_DIMS];
+    if (p->type == ICG_PATTERN_SPECPICT) {
+        pt[1] = icg_cal_eval(s->cal, c->expr[0], state, env); /* u runs along the rows */
+        pt[0] = icg_cal_eval(s->cal, c->expr[1], state, env);
+    } else {
+        for (int k = 0; k < p->expr_count; k++)
+            pt[k] = icg_cal_eval(s->cal, c->expr[k], state, env);
+    }
+    const icg_data_dim *w = &d->dim[d->dims - 1];
+    int n = w->count;
+    double vec[SPECDATA_MAX_WAVELENGTHS], v[SPECDATA_MAX_WAVELENGTHS];
+    float fvec[SPECDATA_MAX_WAVELENGTHS];
+    icg_data_vector(d, pt, vec);
+    icg_data along = {.dims = 1, .dim = {*w}, .values = fvec, .value_count = n}; /* listed wavelengths */
+    if (w->points)
+        for (int i = 0; i < n; i++)
+            fvec[i] = (float)vec[i];
+    double step = w->size / (n - 1);
+    for (int i = 0; i < n; i++) {
+        double arg[2] = {vec[i], w->origin + i * step}; /* evenly spaced, as Radiance samples */
+        if (w->points)
+            arg[0] = icg_data_value(&along, &arg[1]);
+        v[i] = icg_cal_call(s->cal, c->func[0], arg, 2, state, env);
+    }
+    icg_spectrum_to_rgb(v, n, w->origin - 0.5 * step, w->origin + w->size + 0.5 * step, rgb);
+}
+
 static void apply_one(const icg_scene *s, int i, const icg_pattern_ray *r, icg_cal_state *state, float color[3],
                       float pert[3], int depth)
 {
@@ -302,6 +453,18 @@ static void apply_one(const icg_scene *s, int i, const icg_pattern_ray *r, icg_c
                                        : icg_cal_call(s->cal, c->func[k], &rgb[k], 1, state, &env);
         break;
     }
+    case ICG_PATTERN_SPECTRUM:
+    case ICG_PATTERN_SPECFILE:
+        for (int k = 0; k < 3; k++)
+            v[k] = c->rgb[k];
+        break;
+    case ICG_PATTERN_SPECFUNC:
+        spectral_function(s, c, state, &env, v);
+        break;
+    case ICG_PATTERN_SPECDATA:
+    case ICG_PATTERN_SPECPICT:
+        spectral_data(s, p, c, state, &env, v);
+        break;
     case ICG_PATTERN_TEXFUNC: {
         double d[3];
         for (int k = 0; k < 3; k++)

@@ -92,7 +92,13 @@ typedef enum {
     ICG_PATTERN_MIXPICT,    /* from a picture, through a function of its r, g, b */
     /* text (Radiance's brighttext, colortext, mixtext): the foreground where a character is */
     ICG_PATTERN_TEXT,       /* brighttext, colortext: the foreground or background colour */
-    ICG_PATTERN_MIXTEXT     /* a mixture's coefficient: 1 on a character, else 0 */
+    ICG_PATTERN_MIXTEXT,    /* a mixture's coefficient: 1 on a character, else 0 */
+    /* Radiance 6's spectra, turned to RGB as its RGB mode does (src/pattern/spectrum.c) */
+    ICG_PATTERN_SPECTRUM,   /* spectrum: a constant colour from the reals (nmA nmB values...) */
+    ICG_PATTERN_SPECFILE,   /* specfile: a constant colour from a 1-D data file over wavelength */
+    ICG_PATTERN_SPECFUNC,   /* specfunc: a function of wavelength over the reals' range */
+    ICG_PATTERN_SPECDATA,   /* specdata: a data file whose last dimension is wavelength, at coordinates */
+    ICG_PATTERN_SPECPICT    /* specpict: a hyperspectral picture (.hsr) at (u, v) */
 } icg_pattern_type;
 
 #define ICG_PATTERN_MAX_EXPR 8 /* expressions of one pattern (data coordinates up to 6, colours 3) */
