@@ -11,7 +11,9 @@
 # tank with a glass marble and a crystal ball (dielectric, interface), and a
 # round portal cut through a thick wall by antimatter, a room of patterns,
 # textures and mixtures (a lamp's distribution from a data file, a picture,
-# .cal functions), and a scene made by the built-in generators (gensky,
+# .cal functions), a room of Radiance 6's spectral patterns (spectrum on a
+# lamp and a gold sphere, specfile, specfunc, specdata, specpict), and a
+# scene made by the built-in generators (gensky,
 # genbox -r, genprism, genblinds, xform -a). Then the
 # light of virtual sources alone (-dr 1 less -dr 0, at -ab 0): a planar
 # mirror's images of the sun and a lamp, with their shadows, within 3% of
@@ -42,6 +44,7 @@ cases=(
     "scenes/checks/antimatter.rad scenes/checks/antimatter.vf 1 256 256"
     "scenes/checks/mirror_alt.rad scenes/checks/mirror.vf 1 128 128"
     "scenes/checks/patterns.rad scenes/checks/patterns.vf 1 256 64"
+    "scenes/checks/spectra.rad scenes/checks/spectra.vf 1 256 64"
     "scenes/checks/generated.rad scenes/checks/generated.vf 1 256 128"
     "scenes/checks/screen.rad scenes/checks/screen.vf 1 128 64"
 )
