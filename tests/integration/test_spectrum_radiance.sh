@@ -8,7 +8,7 @@
 # colours must agree within 2e-3 of the colour's largest channel (Radiance's
 # CIE tables are quantised to 1/65535 and icgrid integrates the CIE's own
 # 1 nm table). specfunc jitters its samples in Radiance, not in icgrid: its
-# rtrace value is the mean of 2000 rays and its functions are smooth and in
+# rtrace value is the mean of 20000 rays and its functions are smooth and in
 # gamut (the mean of clipped colours is not the clip of the mean). Prints a
 # table and the worst difference of each type. Skips (exit 0) only when
 # pyradiance is not installed.
@@ -127,11 +127,11 @@ case_ specfile rising_41 1 "$one" "void specfile s 1 rising.dat 0 0"
 case_ specfile falling_9 1 "$one" "void specfile s 1 falling.dat 0 0"
 case_ specfile wide_31 1 "$one" "void specfile s 1 wide.dat 0 0"
 # specfunc: a .cal function with arguments; ranges full, narrower, wider, reversed
-case_ specfunc full 2000 "$one" "void specfunc s 2 wave spec.cal 0 5 380 780 .6 .25 60"
-case_ specfunc narrow 2000 "$one" "void specfunc s 2 wave spec.cal 0 5 450 650 .6 .25 40"
-case_ specfunc wide 2000 "$one" "void specfunc s 2 wave spec.cal 0 5 300 900 .6 .25 80"
-case_ specfunc reversed 2000 "$one" "void specfunc s 2 ramp spec.cal 0 2 780 380"
-case_ specfunc transformed 2000 "$one" "void specfunc s 8 wave spec.cal -s 2 -t 1 0 0 0 5 420 720 .5 .2 50"
+case_ specfunc full 20000 "$one" "void specfunc s 2 wave spec.cal 0 5 380 780 .6 .25 60"
+case_ specfunc narrow 20000 "$one" "void specfunc s 2 wave spec.cal 0 5 450 650 .6 .25 40"
+case_ specfunc wide 20000 "$one" "void specfunc s 2 wave spec.cal 0 5 300 900 .6 .25 80"
+case_ specfunc reversed 20000 "$one" "void specfunc s 2 ramp spec.cal 0 2 780 380"
+case_ specfunc transformed 20000 "$one" "void specfunc s 8 wave spec.cal -s 2 -t 1 0 0 0 5 420 720 .5 .2 50"
 # specdata: position and wavelength, at several positions (one beyond the grid)
 case_ specdata position 1 "0.1,0.5 0.5,0.5 0.8,0.5 1.3,0.5" "void specdata s 4 tilt pos_wl.dat spec.cal Px 0 0"
 case_ specdata noop 1 "0.3,0.5 0.6,0.5" "void specdata s 4 noop pos_wl.dat . Px 0 0"
