@@ -208,10 +208,7 @@ icg_shadow_end icg_shadow_follow(const icg_integrator *in, icg_path *path, int l
             if (m->type == ICG_MAT_MIXTURE) {
                 /* Radiance's raymixture on a shadow ray: a void side lets its share through, an
                    opaque material stops the rest */
-                icg_pattern_ray pr = {.dist = h.t, .uv = {h.uv[0], h.uv[1]}};
-                memcpy(pr.pos, h.pos, sizeof pr.pos);
-                memcpy(pr.dir, r->d, sizeof pr.dir);
-                memcpy(pr.normal, h.shading_normal, sizeof pr.normal);
+                icg_pattern_ray pr = icg_pattern_ray_at(&h, r->d);
                 double coef = icg_scene_mixture_coefficient(in->scene, m, &pr, path->cal);
                 float through = (float)((m->mix[0] < 0 ? coef : 0) + (m->mix[1] < 0 ? 1 - coef : 0));
                 if (!(through > 0))

@@ -447,10 +447,7 @@ static const icg_material *apply_patterns(const icg_integrator *in, icg_path *pa
                                           const float dir[3], const icg_hit *hit, icg_material *patterned,
                                           float normal[3])
 {
-    icg_pattern_ray pr = {.dist = hit->t, .uv = {hit->uv[0], hit->uv[1]}};
-    memcpy(pr.pos, hit->pos, sizeof pr.pos);
-    memcpy(pr.dir, dir, sizeof pr.dir);
-    memcpy(pr.normal, hit->shading_normal, sizeof pr.normal);
+    icg_pattern_ray pr = icg_pattern_ray_at(hit, dir);
     float tint[3] = {1, 1, 1}, pert[3] = {0, 0, 0};
     icg_scene_pattern_apply(in->scene, m->pattern, &pr, path->cal, tint, pert);
     *patterned = *m;
@@ -470,10 +467,7 @@ static void shade_with(const icg_integrator *in, icg_path *path, const float dir
 static void shade_mixture(const icg_integrator *in, icg_path *path, const float dir[3], const icg_hit *hit,
                           const icg_material *m, const ray_state *st, const float *tint_in, float out[3])
 {
-    icg_pattern_ray pr = {.dist = hit->t, .uv = {hit->uv[0], hit->uv[1]}};
-    memcpy(pr.pos, hit->pos, sizeof pr.pos);
-    memcpy(pr.dir, dir, sizeof pr.dir);
-    memcpy(pr.normal, hit->shading_normal, sizeof pr.normal);
+    icg_pattern_ray pr = icg_pattern_ray_at(hit, dir);
     double coef = icg_scene_mixture_coefficient(in->scene, m, &pr, path->cal);
     /* what modifies the mixture (a genrev -s surface's Phong texture) is
      * passed to both sides, as Radiance copies the ray's pattern and

@@ -74,11 +74,6 @@ static bool starts_transform(const char *w)
     return (w[1] == 'r' || w[1] == 'm') && w[2] >= 'x' && w[2] <= 'z' && !w[3];
 }
 
-/* A data file, picture, font or .cal file: next to the scene file, else on RAYPATH. */
-static icg_status find_file(const char *dir, const char *name, char *out, size_t size, icg_error *err)
-{
-    return icg_scene_find_file(dir, name, out, size, err);
-}
 
 static icg_status copy_word(char *dst, size_t size, const char *src, const char *what, icg_error *err)
 {
@@ -160,11 +155,11 @@ static icg_status parse_text(icg_scene *s, icg_pattern *p, const char *type, int
     if (nstr < at + 2)
         return icg_error_set(err, ICG_ERR_INPUT, "needs %sa font and a text file (or '.' and the words)",
                              mix ? "the foreground and background modifiers, " : "");
-    icg_status st = find_file(dir, strs[at], p->files[0], sizeof p->files[0], err);
+    icg_status st = icg_scene_find_file(dir, strs[at], p->files[0], sizeof p->files[0], err);
     if (st)
         return st;
     if (nstr == at + 2) {
-        if ((st = find_file(dir, strs[at + 1], p->files[1], sizeof p->files[1], err)))
+        if ((st = icg_scene_find_file(dir, strs[at + 1], p->files[1], sizeof p->files[1], err)))
             return st;
     } else {
         size_t len = 1;
@@ -238,7 +233,7 @@ static icg_status parse_constant_spectrum(icg_scene *s, icg_pattern *p, const ch
         if (nstr != 1)
             return icg_error_set(err, ICG_ERR_INPUT, "needs exactly one string argument, its data file, got %d",
                                  nstr);
-        if ((st = find_file(dir, strs[0], p->files[0], sizeof p->files[0], err)) ||
+        if ((st = icg_scene_find_file(dir, strs[0], p->files[0], sizeof p->files[0], err)) ||
             (st = icg_scene_hash_file(s, p->files[0], err)))
             return st;
     }
@@ -304,7 +299,7 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
             st = icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
     }
     for (int k = 0; !st && k < syn->data_files; k++)
-        st = at < nstr ? find_file(dir, strs[at++], p->files[k], sizeof p->files[k], err)
+        st = at < nstr ? icg_scene_find_file(dir, strs[at++], p->files[k], sizeof p->files[k], err)
                        : icg_error_set(err, ICG_ERR_INPUT, "needs %d file name%s", syn->data_files,
                                        syn->data_files > 1 ? "s" : "");
     if (!st && at >= nstr)
@@ -313,7 +308,7 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
     if (!st && strcmp(strs[at], ".") != 0) {
         /* found now, as data files are, so its bytes join the scene's hash */
         char found[sizeof p->calfile];
-        if (find_file(dir, strs[at], found, sizeof found, NULL) == ICG_OK && access(found, R_OK) == 0)
+        if (icg_scene_find_file(dir, strs[at], found, sizeof found, NULL) == ICG_OK && access(found, R_OK) == 0)
             st = icg_scene_hash_file(s, found, err);
         if (!st)
             st = copy_word(p->calfile, sizeof p->calfile, strs[at], "a .cal file name", err);

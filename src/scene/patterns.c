@@ -494,3 +494,12 @@ void icg_scene_pattern_apply(const icg_scene *s, int pattern, const icg_pattern_
     if (state) /* NULL: a path that only asks where light can go (the virtual sources' pretest) */
         apply_chain(s, pattern, ray, state, color, pert, 0);
 }
+
+icg_pattern_ray icg_pattern_ray_at(const icg_hit *hit, const float dir[3])
+{
+    icg_pattern_ray pr = {.dist = hit->t, .uv = {hit->uv[0], hit->uv[1]}};
+    memcpy(pr.pos, hit->pos, sizeof pr.pos);
+    memcpy(pr.dir, dir, sizeof pr.dir);
+    memcpy(pr.normal, hit->shading_normal, sizeof pr.normal);
+    return pr;
+}

@@ -409,11 +409,6 @@ static icg_status add_source(icg_scene *s, const where *w, int material, int nst
     return icg_scene_add_distant(s, &ds, err);
 }
 
-/* A file a primitive names (a mesh, an octree): next to the scene file, else on RAYPATH. */
-static icg_status find_scene_file(const char *dir, const char *name, char *out, size_t size, icg_error *err)
-{
-    return icg_scene_find_file(dir, name, out, size, err);
-}
 
 static icg_status add_mesh(icg_scene *s, const where *w, int material, int nstr,
                            const char *const *strs, int nint, int nreal, const char *dir,
@@ -428,7 +423,7 @@ static icg_status add_mesh(icg_scene *s, const where *w, int material, int nstr,
     if (st)
         return icg_error_prefix(err, WHERE_FMT, WHERE_ARGS(w));
     char path[ICG_SCENE_PATH_MAX];
-    if ((st = find_scene_file(dir, strs[0], path, sizeof path, err)))
+    if ((st = icg_scene_find_file(dir, strs[0], path, sizeof path, err)))
         return icg_error_prefix(err, WHERE_FMT, WHERE_ARGS(w));
     size_t n = strlen(path);
     bool rtm = n > 4 && !strcmp(path + n - 4, ".rtm"); /* Radiance's own (obj2mesh), else through assimp */
@@ -449,7 +444,7 @@ static icg_status add_instance(icg_scene *s, const where *w, const char *modifie
     icg_status st = icg_xform_parse(strs + 1, nstr - 1, xf, &local, NULL, err);
     char path[ICG_SCENE_PATH_MAX];
     if (!st)
-        st = find_scene_file(dir, strs[0], path, sizeof path, err);
+        st = icg_scene_find_file(dir, strs[0], path, sizeof path, err);
     if (!st)
         st = icg_instance_load(s, path, &local, modifier, err);
     return st ? icg_error_prefix(err, WHERE_FMT, WHERE_ARGS(w)) : ICG_OK;

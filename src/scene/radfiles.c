@@ -100,26 +100,19 @@ static icg_status add_private(icg_scene *s, const icg_octree_prim *prims, size_t
     return st;
 }
 
-/* Places prototype `proto` under xf with these slot materials (taken), or
- * says it cannot (*placed false: the caller copies the triangles). */
-static icg_status place(icg_scene *s, int proto, const icg_xform *xf, int *material, bool *placed, icg_error *err)
+/* Places prototype `proto` under xf with these slot materials, or says it
+ * cannot (*placed false: the caller copies the triangles). */
+static icg_status place(icg_scene *s, int proto, const icg_xform *xf, const int *material, size_t count, bool *placed,
+                        icg_error *err)
 {
     *placed = icg_prototype_can_place(s, &s->prototypes[proto], material);
-    if (!*placed || !s->prototypes[proto].geometry->triangle_count) {
-        free(material);
+    if (!*placed || !s->prototypes[proto].geometry->triangle_count)
         return ICG_OK;
-    }
-    return icg_instance_add(s, proto, xf, material, err);
-}
-
-static int *slot_materials(const int *from, size_t count, icg_error *err)
-{
-    int *m = malloc((count ? count : 1) * sizeof *m);
-    if (!m)
-        icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
-    else if (count)
-        memcpy(m, from, count * sizeof *m);
-    return m;
+    int *own = malloc((count ? count : 1) * sizeof *own);
+    if (!own)
+        return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
+    memcpy(own, material, count * sizeof *own);
+    return icg_instance_add(s, proto, xf, own, err);
 }
 
 /* The prototype of a mesh: its vertices and triangles in its own
@@ -217,12 +210,10 @@ icg_status icg_rtm_mesh_load(icg_scene *s, const char *path, const icg_xform *xf
     int proto = icg_prototype_find(s, path, own);
     if (!st && proto < 0)
         st = rtm_prototype(s, &m, path, own, &proto, err);
-    int *slots = st ? NULL : own ? slot_materials(pn.material, m.material_count, err) : slot_materials(&material, 1, err);
     bool placed = false;
-    if (!st && !slots)
-        st = ICG_ERR_NOMEM;
     if (!st)
-        st = place(s, proto, xf, slots, &placed, err);
+        st = own ? place(s, proto, xf, pn.material, m.material_count, &placed, err)
+                 : place(s, proto, xf, &material, 1, &placed, err);
     if (!st && !placed)
         st = rtm_copy(s, &m, xf, material, pn.material, err);
     private_names_free(&pn);
@@ -297,12 +288,10 @@ icg_status icg_instance_load(icg_scene *s, const char *path, const icg_xform *xf
     if (!st && proto < 0)
         st = octree_prototype(s, &o, path, own, &proto, err);
     int one = own ? -1 : icg_scene_find_material(s, local.modifier);
-    int *slots = st ? NULL : own ? slot_materials(pn.material, o.prim_count, err) : slot_materials(&one, 1, err);
     bool placed = false;
-    if (!st && !slots)
-        st = ICG_ERR_NOMEM;
     if (!st)
-        st = place(s, proto, &local, slots, &placed, err);
+        st = own ? place(s, proto, &local, pn.material, o.prim_count, &placed, err)
+                 : place(s, proto, &local, &one, 1, &placed, err);
     if (!st)
         st = add_private(s, o.prims, o.prim_count, path, dir, &local, ADD_OTHER_SURFACES | (placed ? 0 : ADD_POLYGONS),
                          &pn, err);

@@ -314,6 +314,9 @@ typedef struct {
     float uv[2];         /* a mesh's (u, v) at the hit (Lu, Lv), else 0 */
 } icg_pattern_ray;
 
+/* What a pattern sees of a ray of direction dir that found hit. */
+icg_pattern_ray icg_pattern_ray_at(const icg_hit *hit, const float dir[3]);
+
 /* The evaluation state of the scene's patterns that every thread that
  * shades needs (NULL without patterns). */
 icg_status icg_scene_cal_state_create(const icg_scene *scene, icg_cal_state **state, icg_error *err);

@@ -17,16 +17,9 @@ cd "$(dirname "$0")/../.."
 
 # shellcheck source=tests/radiance/env.sh
 . tests/radiance/env.sh
-if ! radiance_env 2>/dev/null; then
-    echo "test_spectrum_radiance: skipped, pyradiance is not installed"
-    exit 0
-fi
-rayvalue=${TOOLS:-build/tools}/rayvalue
-[[ -x $rayvalue ]] || { echo "test_spectrum_radiance: $rayvalue is not built (make build/tools/rayvalue)" >&2; exit 2; }
-rayvalue=$(cd "$(dirname "$rayvalue")" && pwd)/$(basename "$rayvalue")
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/icgrid-spectrum.XXXXXX")
-if [[ -n ${KEEP:-} ]]; then echo "keeping $tmp"; else trap 'rm -rf "$tmp"' EXIT; fi
-cd "$tmp"
+radiance_or_skip test_spectrum_radiance
+rayvalue=$(radiance_tool test_spectrum_radiance rayvalue) || exit 2
+radiance_workdir spectrum
 tolerance=2e-3
 failed=0
 rows=()

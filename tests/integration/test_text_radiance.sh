@@ -19,16 +19,9 @@ cd "$(dirname "$0")/../.."
 
 # shellcheck source=tests/radiance/env.sh
 . tests/radiance/env.sh
-if ! radiance_env 2>/dev/null; then
-    echo "test_text_radiance: skipped, pyradiance is not installed"
-    exit 0
-fi
-textmask=${TOOLS:-build/tools}/textmask
-[[ -x $textmask ]] || { echo "test_text_radiance: $textmask is not built (make build/tools/textmask)" >&2; exit 2; }
-textmask=$(cd "$(dirname "$textmask")" && pwd)/$(basename "$textmask")
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/icgrid-text.XXXXXX")
-if [[ -n ${KEEP:-} ]]; then echo "keeping $tmp"; else trap 'rm -rf "$tmp"' EXIT; fi
-cd "$tmp"
+radiance_or_skip test_text_radiance
+textmask=$(radiance_tool test_text_radiance textmask) || exit 2
+radiance_workdir text
 failed=0
 
 # ---- the test font: codes, vertex counts, then x y pairs (0..255, y up) ----
