@@ -192,16 +192,21 @@ static icg_status rtm_copy(icg_scene *s, const icg_rtm *m, const icg_xform *xf, 
     return st;
 }
 
+/* Before a file is read: its bytes are part of the scene (hash), and its
+ * folder is where the names it holds are looked for first. */
+static icg_status open_binary(icg_scene *s, const char *path, char dir[ICG_SCENE_PATH_MAX], icg_error *err)
+{
+    icg_path_dirname(path, dir, ICG_SCENE_PATH_MAX);
+    return icg_scene_hash_file(s, path, err);
+}
+
 icg_status icg_rtm_mesh_load(icg_scene *s, const char *path, const icg_xform *xf, int material, icg_error *err)
 {
     icg_rtm m;
-    icg_status st = icg_scene_hash_file(s, path, err); /* its bytes are part of the scene */
-    if (!st)
-        st = icg_rtm_read(path, &m, err);
-    if (st)
-        return st;
     char dir[ICG_SCENE_PATH_MAX];
-    icg_path_dirname(path, dir, sizeof dir);
+    icg_status st = open_binary(s, path, dir, err);
+    if (st || (st = icg_rtm_read(path, &m, err)))
+        return st;
     private_names pn = {0};
     bool own = material < 0;
     /* a void mesh uses its own materials, which see the mesh's transform */
@@ -269,13 +274,10 @@ icg_status icg_instance_load(icg_scene *s, const char *path, const icg_xform *xf
     if (s->instance_depth >= ICG_SCENE_MAX_DEPTH)
         return icg_error_set(err, ICG_ERR_INPUT, "%s: instances nested more than %d deep", path, ICG_SCENE_MAX_DEPTH);
     icg_octree_scene o;
-    icg_status st = icg_scene_hash_file(s, path, err); /* its bytes are part of the scene */
-    if (!st)
-        st = icg_octree_read(path, &o, err);
-    if (st)
-        return st;
     char dir[ICG_SCENE_PATH_MAX];
-    icg_path_dirname(path, dir, sizeof dir);
+    icg_status st = open_binary(s, path, dir, err);
+    if (st || (st = icg_octree_read(path, &o, err)))
+        return st;
     icg_xform local = *xf;
     /* a void instance keeps the octree's materials; a material of its own replaces every one */
     if (strcmp(modifier, "void") && !local.modifier[0])
