@@ -4,7 +4,8 @@
 # pass-1 task whatever became of them: merges the shards that exist and
 # verify, leaves out the others with a message naming the keyframe (a
 # failed task's shard is missing, a damaged one does not verify), writes
-# the names merged to LIST, and fails only when no shard is left.
+# the checksums of the shards merged and of MERGED to LIST (as
+# lib/common.sh's merge_record does), and fails only when no shard is left.
 set -euo pipefail
 icgrid=$1 merged=$2 stats=$3 list=$4
 shift 4
@@ -26,6 +27,9 @@ if ((${#good[@]} == 0)); then
     exit 1
 fi
 "$icgrid" merge -o "$merged" --stats "$stats" "${good[@]}"
-printf '%s\n' "${good[@]##*/}" >"$list.tmp.$$"
+{
+    (cd "$(dirname "${good[0]}")" && sha256sum -- "${good[@]##*/}")
+    (cd "$(dirname "$merged")" && sha256sum -- "$(basename "$merged")")
+} >"$list.tmp.$$"
 mv -f "$list.tmp.$$" "$list"
 echo "merge: ${#good[@]} of $# shards merged, $left_out left out"

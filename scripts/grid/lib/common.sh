@@ -205,6 +205,36 @@ cache_ok() {
     [[ -s $1 ]] && "$icgrid" cache verify "$1" >/dev/null 2>&1
 }
 
+# The scene hash (icgrid's hash of every file the scene reads) of the scenes
+# as they are now, asked of icgrid once a run by a render of one pixel, and
+# of a cache file's header. A shard kept from an earlier run must carry it:
+# one of another scene (the scene edited, a file copied in) is made again.
+find_scene_hash() { # sets scene_hash_now (call it outside $(...), so it is asked once)
+    if [[ -z ${scene_hash_now:-} ]]; then
+        local probe=$out/stats/scene_probe.tmp.$$
+        "$icgrid" render -vf "$view_path" --frame 0 -x 1 -y 1 "${options[@]}" -ab 0 --spp 1 -n 1 -q \
+            -o "$probe.exr" --stats "$probe.json" "${scenes[@]}" >/dev/null 2>&1 || true
+        scene_hash_now=$(sed -n 's/.*"scene_hash": *"\([0-9a-f]*\)".*/\1/p' "$probe.json" 2>/dev/null)
+        rm -f "$probe.exr" "$probe.json"
+        scene_hash_now=${scene_hash_now:-unknown}
+    fi
+}
+
+cache_scene_hash() {
+    "$icgrid" cache info "$1" 2>/dev/null | sed -n 's/^scene hash: *//p'
+}
+
+# What a merged cache was made from: the checksum of each shard and of the
+# merged cache, one "SUM  NAME" a line (sha256sum's); compared on a rerun,
+# so a merged.icc replaced by any other cache, or a shard changed, is merged
+# again.
+merge_record() { # MERGED SHARD...
+    local merged=$1
+    shift
+    (cd "$(dirname "$1")" && sha256sum -- "${@##*/}") 2>/dev/null || echo "missing shards"
+    (cd "$(dirname "$merged")" && sha256sum -- "$(basename "$merged")") 2>/dev/null || echo "missing merged"
+}
+
 frame_ok() {
     [[ -s $1 ]] && "$icgrid" diff "$1" "$1" >/dev/null 2>&1
 }

@@ -1,26 +1,20 @@
 # scripts/grid/phases/merge.sh: the shards merged into merged.icc, again when it is
-# missing or bad, older than a shard, or made from another set of shards.
+# missing or bad, or when it or a shard is not what the last merge recorded
+# (merge_record: checksums of the shards and of merged.icc).
 # Sets merged_sum, the checksum frames name their cache by.
 # shellcheck shell=bash
 
 phase_merge() {
-    # (c) merge: again when it is missing or bad, older than a shard, or made
-    # from another set of shards.
+    # (c) merge: again when it is missing or bad, or it or a shard changed
+    # since the last merge.
     t0=$(now)
     merged=$out/merged.icc
     merged_list=$out/stats/merge.shards
     need_merge=0
     if ! cache_ok "$merged" || [[ ! -s $out/stats/merge.json ]]; then
         need_merge=1
-    elif [[ ! -f $merged_list || $(<"$merged_list") != "$(printf '%s\n' "${shards[@]##*/}")" ]]; then
+    elif [[ ! -f $merged_list || $(<"$merged_list") != "$(merge_record "$merged" "${shards[@]}")" ]]; then
         need_merge=1
-    else
-        for s in "${shards[@]}"; do
-            if [[ $s -nt $merged ]]; then
-                need_merge=1
-                break
-            fi
-        done
     fi
     reset_jobs
     if ((need_merge)); then
@@ -51,7 +45,7 @@ phase_merge() {
         return 0
     fi
     if ((need_merge)); then
-        printf '%s\n' "${shards[@]##*/}" >"$merged_list"
+        merge_record "$merged" "${shards[@]}" >"$merged_list.tmp.$$" && mv -f "$merged_list.tmp.$$" "$merged_list"
     fi
     merged_sum=$(sha256sum "$merged" | cut -d' ' -f1)
 }

@@ -1,5 +1,6 @@
 # scripts/grid/phases/pass1.sh: pass 1, one prepass job a keyframe, each writing a
-# cache shard (pass1/shard_NNNN.icc); a shard that verifies is not redone.
+# cache shard (pass1/shard_NNNN.icc); a shard that verifies and was made for
+# the scene as it is now is not redone.
 # Sets shards[].
 # shellcheck shell=bash
 
@@ -16,8 +17,13 @@ phase_pass1() {
         log=$out/logs/prepass_$kk.log
         shards+=("$shard")
         if cache_ok "$shard" && [[ -s $st ]]; then
-            done_before=$((done_before + 1))
-            continue
+            find_scene_hash
+            if [[ $(cache_scene_hash "$shard") == "$scene_hash_now" ]]; then
+                done_before=$((done_before + 1))
+                continue
+            fi
+            echo "pass 1: $(basename "$shard") was made for another scene (or another version of it): made again"
+            rm -f "$shard"
         fi
         cmd=""
         qadd "$icgrid" prepass "${common[@]}" --frame "$k" --stop-ratio "$stop_ratio" --base-rays "$base_rays" \
