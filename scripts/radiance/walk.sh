@@ -119,7 +119,10 @@ if [[ -f $out/config && $(<"$out/config") != "$settings" ]]; then
 fi
 printf '%s\n' "$settings" >"$out/config"
 printf '%s\n' "$views" >"$out/views.txt"
-find "$out" -maxdepth 2 -name '*.tmp.*' -type f -delete
+# temporaries a killed run left: only the names this script gives them, so
+# a file of the user's in --out is never touched
+find "$out" -maxdepth 1 -type f -regextype posix-extended -regex '.*/scene[.]oct[.]tmp[.][0-9]+' -delete
+find "$out/frames" -maxdepth 1 -type f -regextype posix-extended -regex '.*/frame_[0-9]+[.]tmp[.][0-9]+[.]hdr' -delete
 
 t_start=$(now)
 
