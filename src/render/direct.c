@@ -233,8 +233,8 @@ icg_shadow_end icg_shadow_follow(const icg_integrator *in, icg_path *path, int l
             }
         }
         for (int k = 0; k < 3; k++)
-            r->p[k] = h.pos[k] + in->offset * r->d[k];
-        r->dist -= h.t + in->offset;
+            r->p[k] = h.pos[k] + h.offset * r->d[k];
+        r->dist -= h.t + h.offset;
         if (!r->bent && r->dist <= 0)
             return ICG_SHADOW_ARRIVED;
     }
@@ -411,7 +411,7 @@ static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_d
     if (beyond_reach(in, src, &ls))
         return;
     memcpy(pc->dir, ls.dir, sizeof pc->dir);
-    pc->dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - in->offset;
+    pc->dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - icg_ray_offset(ls.pos, ls.distance);
     if (!(pc->dist > 0))
         return;
     float omega = ls.solid_angle * src->inv_pieces * spot;
@@ -500,7 +500,7 @@ static bool corners_agree(const icg_integrator *in, icg_path *path, const source
         if (!sample_piece(in, path, src, 1, 1, 0, 0, at[c][0], at[c][1], &ls, &spot, NULL) || dot3(ls.dir, sf->ns) <= 0 ||
             dot3(ls.dir, sf->ng) <= 0)
             continue;
-        float dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - in->offset, tr[3];
+        float dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - icg_ray_offset(ls.pos, ls.distance), tr[3];
         if (!(dist > 0))
             continue;
         source_shadow(in, path, src, above, ls.dir, dist, tr);

@@ -55,12 +55,6 @@ void icg_integrator_init(icg_integrator *in, const icg_scene *scene, const icg_r
     in->lights = icg_scene_lights(scene, &in->light_count);
     in->mirrors = icg_scene_mirrors(scene, &in->mirror_count);
     in->cache = opt->cache;
-    float lo[3], hi[3], extent = 0;
-    icg_scene_bounds(scene, lo, hi);
-    for (int k = 0; k < 3; k++)
-        extent = fmaxf(extent, fmaxf(fabsf(lo[k]), fabsf(hi[k])));
-    /* float positions carry ~1e-7 relative error; stay well clear of it */
-    in->offset = 1e-5f * fmaxf(extent, 1e-3f);
 }
 
 /* What a ray carries down the path. */
@@ -163,7 +157,7 @@ static void shade_glass(const icg_integrator *in, icg_path *path, const float di
     icg_glass_coefficients(m, dot3(wo, ns), refl, trans);
     reflect(dir, ns, r);
     specular_branch(in, path, st, above, r, refl, icg_luminance_f(refl), true, NULL, out);
-    offset_point(hit->pos, ng, -in->offset, below);
+    offset_point(hit->pos, ng, -hit->offset, below);
     specular_branch(in, path, st, below, dir, trans, icg_luminance_f(trans), false, NULL, out);
 }
 
@@ -182,7 +176,7 @@ static void shade_dielectric(const icg_integrator *in, icg_path *path, const flo
     reflect(dir, ns, r);
     specular_branch(in, path, st, above, r, refl, rf.refl, true, rf.ext_arrived, out);
     if (rf.trans > 0) {
-        offset_point(hit->pos, ng, -in->offset, below);
+        offset_point(hit->pos, ng, -hit->offset, below);
         specular_branch(in, path, st, below, rf.dir, trans, rf.trans, false, rf.ext_through, out);
     }
 }
@@ -358,7 +352,7 @@ static void shade_normal(const icg_integrator *in, icg_path *path, const float d
         tdiffuse[k] = m->color[k] * tdiff;
         tspec_color[k] = m->color[k] * tspec;
     }
-    offset_point(hit->pos, ng, -in->offset, below);
+    offset_point(hit->pos, ng, -hit->offset, below);
     bool glossy = !pure && rspec > 1e-6f, rough_through = !pure && tspec > 1e-6f;
     icg_lobe lobe; /* reflected, and transmitted about the ray's direction */
     if (glossy || rough_through)
@@ -492,7 +486,7 @@ static void shade_mixture(const icg_integrator *in, icg_path *path, const float 
         if (m->mix[side] < 0) { /* void: what lies beyond */
             float beyond[3];
             for (int k = 0; k < 3; k++)
-                beyond[k] = hit->pos[k] + in->offset * dir[k];
+                beyond[k] = hit->pos[k] + hit->offset * dir[k];
             trace(in, path, beyond, dir, &child, part, NULL);
         } else {
             icg_hit h = base;
@@ -532,7 +526,7 @@ static void shade_with(const icg_integrator *in, icg_path *path, const float dir
         if (unreflected && !alt) {
             float beyond[3];
             for (int k = 0; k < 3; k++)
-                beyond[k] = hit->pos[k] + in->offset * dir[k];
+                beyond[k] = hit->pos[k] + hit->offset * dir[k];
             trace(in, path, beyond, dir, st, out, NULL);
             return;
         }
@@ -553,7 +547,7 @@ static void shade_with(const icg_integrator *in, icg_path *path, const float dir
         if (m->alternate < 0) {
             float beyond[3];
             for (int k = 0; k < 3; k++)
-                beyond[k] = hit->pos[k] + in->offset * dir[k];
+                beyond[k] = hit->pos[k] + hit->offset * dir[k];
             trace(in, path, beyond, dir, st, out, NULL);
             return;
         }
@@ -584,7 +578,7 @@ static void shade_with(const icg_integrator *in, icg_path *path, const float dir
         ns[k] = sign * normal[k];
     }
     float above[3];
-    offset_point(hit->pos, ng, in->offset, above);
+    offset_point(hit->pos, ng, hit->offset, above);
     if (st->depth >= MAX_DEPTH)
         return;
     if (m->type == ICG_MAT_MIRROR) {
@@ -635,9 +629,9 @@ static bool settle(const icg_integrator *in, const float dir[3], float tmax, icg
         } else {
             return true;
         }
-        float p[3], t0 = hit->t + in->offset;
+        float p[3], t0 = hit->t + hit->offset;
         for (int k = 0; k < 3; k++)
-            p[k] = hit->pos[k] + in->offset * dir[k];
+            p[k] = hit->pos[k] + hit->offset * dir[k];
         if (!icg_scene_intersect(in->scene, p, dir, 0, fmaxf(tmax - t0, 0), hit))
             return false;
         hit->t += t0;

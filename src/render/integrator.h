@@ -61,7 +61,6 @@ typedef struct {
     const icg_mirror *mirrors;
     int mirror_count;
     const icg_render_options *opt;
-    float offset;        /* ray origin offset against self-intersection, world units */
     bool has_see_through; /* surfaces shadow rays pass through (glass, illum): a blocked ray looks on */
     bool has_antimatter; /* rays must look past antimatter and what it cuts */
     icg_cache *cache;    /* irradiance cache, or NULL: brute force */

@@ -97,7 +97,7 @@ void icg_virtual_transmittance(const icg_integrator *in, icg_path *path, const i
         const float *c = in->materials[m->material].color;
         for (int k = 0; k < 3; k++) {
             tr[k] *= c[k];
-            r.p[k] = h.pos[k] + in->offset * m->normal[k];
+            r.p[k] = h.pos[k] + h.offset * m->normal[k];
         }
         reflect(m, false, r.d, r.d);
         r.dist -= h.t;
@@ -148,9 +148,10 @@ static bool pretest(const icg_integrator *in, const icg_virtual *v, const float 
         icg_virtual_unfold(in, v, 1, ls.dir, dir);
         if (dot3(dir, m->normal) <= 0)
             continue;
+        float off = icg_ray_offset(p, 0);
         for (int k = 0; k < 3; k++)
-            p[k] += in->offset * m->normal[k];
-        float dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - in->offset, tr[3];
+            p[k] += off * m->normal[k];
+        float dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - icg_ray_offset(ls.pos, ls.distance), tr[3];
         if (!(dist > 0))
             continue;
         icg_virtual_transmittance(in, &path, v, 1, p, dir, dist, tr);

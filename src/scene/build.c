@@ -147,6 +147,12 @@ void icg_triangle_fill_hit(const icg_scene *g, unsigned prim, float u, float v, 
     }
 }
 
+float icg_ray_offset(const float p[3], float t)
+{
+    float m = fmaxf(fmaxf(fabsf(p[0]), fabsf(p[1])), fmaxf(fabsf(p[2]), t));
+    return 1e-5f * fmaxf(m, 1e-3f);
+}
+
 /* Fills hit from an Embree hit; t, instance and geometry IDs, primID, u, v
  * and Ng as Embree gives them. */
 static void fill_hit(const icg_scene *s, const float org[3], const float dir[3], float t, unsigned inst,
@@ -170,6 +176,7 @@ static void fill_hit(const icg_scene *s, const float org[3], const float dir[3],
         hit->light = s->quadric_light[prim];
     }
     hit->front = dir[0] * hit->geo_normal[0] + dir[1] * hit->geo_normal[1] + dir[2] * hit->geo_normal[2] < 0;
+    hit->offset = icg_ray_offset(hit->pos, t);
 }
 
 bool icg_scene_intersect(const icg_scene *s, const float org[3], const float dir[3], float tnear,

@@ -198,8 +198,18 @@ typedef struct {
     int light;           /* index into lights[] when the surface is a sampled emitter, else -1 */
     bool flat;           /* a facet of a polygon or of a mesh without vertex normals */
     float uv[2];         /* a mesh's local (u, v) there (Radiance's Lu, Lv), else 0 */
+    float offset;        /* how far rays leaving it start from it (icg_ray_offset of pos and t) */
     unsigned geom_id, prim_id;
 } icg_hit;
+
+/* How far a ray leaving point p, reached along a ray of length t, starts
+ * from it against finding its own surface again: 1e-5 of the larger of |p|
+ * (largest coordinate) and t, at least 1e-8. A float position carries about
+ * 1e-7 of its magnitude and a hit point the error of org + t dir, so this
+ * stays about 100 times clear of both wherever the point is; it does not
+ * depend on the scene's extent (a small object far away does not push every
+ * ray of the scene off its surfaces). */
+float icg_ray_offset(const float p[3], float t);
 
 typedef struct icg_scene icg_scene;
 
