@@ -1,5 +1,7 @@
 #include "path.h"
 
+#include "atomicfile.h"
+
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
@@ -25,13 +27,9 @@ icg_status icg_path_join(const char *dir, const char *name, char *out, size_t si
     return ICG_OK;
 }
 
+/* The checks are atomicfile's, which knows what writing an output means
+ * (a symlink followed, a device written through, a folder refused). */
 icg_status icg_path_check_writable(const char *path, const char *what, icg_error *err)
 {
-    if (!path)
-        return ICG_OK;
-    char dir[4096];
-    icg_path_dirname(path, dir, sizeof dir);
-    if (access(dir, W_OK | X_OK) != 0)
-        return icg_error_set(err, ICG_ERR_INPUT, "%s %s: cannot write into %s: %s", what, path, dir, strerror(errno));
-    return ICG_OK;
+    return icg_atomic_check(path, what, err);
 }
