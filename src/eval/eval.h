@@ -126,6 +126,10 @@ typedef struct {
  * y axis labelled ylabel). */
 icg_status icg_plot_lines(const icg_plot_series *series, int count, const char *title, const char *ylabel,
                           const char *path, icg_error *err);
+/* The same into an open output (gnuplot writes to its temporary), which the
+ * caller commits or aborts. */
+icg_status icg_plot_lines_to(const icg_plot_series *series, int count, const char *title, const char *ylabel,
+                             icg_atomic_file *af, icg_error *err);
 
 /* `icgrid bfm` and `icgrid diff`. */
 int icg_bfm_command(int argc, char **argv);

@@ -1,6 +1,7 @@
 /* plot.c: BFM (or the flicker index) against frame as a PNG, drawn by
  * gnuplot (like thesis Figure 5.3): the data go to a temporary file, the script down a pipe, the picture
- * to a temporary name that is renamed into place once gnuplot succeeded. */
+ * to an atomic output (a temporary renamed into place once gnuplot succeeded, or a device written
+ * through). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -43,22 +44,22 @@ static icg_status write_data(const icg_plot_series *series, int count, char *pat
     return ICG_OK;
 }
 
-icg_status icg_plot_lines(const icg_plot_series *series, int count, const char *title, const char *ylabel,
-                          const char *path, icg_error *err)
+icg_status icg_plot_lines_to(const icg_plot_series *series, int count, const char *title, const char *ylabel,
+                             icg_atomic_file *af, icg_error *err)
 {
-    char data[4096], temp[ICG_PATH_MAX];
-    icg_status st = icg_atomic_temp_name(path, temp, sizeof temp, err);
-    if (!st)
-        st = write_data(series, count, data, sizeof data, err);
+    char data[4096];
+    icg_status st = write_data(series, count, data, sizeof data, err);
     if (st)
         return st;
+    /* gnuplot opens the picture by name: the temporary, or the device */
+    fflush(af->fp);
     FILE *gp = popen("gnuplot 2>/dev/null", "w");
     if (!gp) {
         unlink(data);
         return icg_error_set(err, ICG_ERR_IO, "cannot run gnuplot (install gnuplot-nox: scripts/deps.sh)");
     }
     fprintf(gp, "set terminal pngcairo size 960,480 font 'sans,10'\nset output ");
-    put_quoted(gp, temp);
+    put_quoted(gp, icg_atomic_write_path(af));
     fprintf(gp, "\nset title ");
     put_quoted(gp, title);
     fprintf(gp, "\nset xlabel 'frame'\nset ylabel ");
@@ -74,10 +75,22 @@ icg_status icg_plot_lines(const icg_plot_series *series, int count, const char *
     fprintf(gp, "\n");
     int rc = pclose(gp);
     unlink(data);
-    if (rc != 0) {
-        unlink(temp);
+    if (rc != 0)
         return icg_error_set(err, ICG_ERR_IO, "gnuplot failed drawing %s (is gnuplot with pngcairo installed? "
-                                              "scripts/deps.sh installs gnuplot-nox)", path);
+                                              "scripts/deps.sh installs gnuplot-nox)", af->path);
+    return ICG_OK;
+}
+
+icg_status icg_plot_lines(const icg_plot_series *series, int count, const char *title, const char *ylabel,
+                          const char *path, icg_error *err)
+{
+    icg_atomic_file af;
+    icg_status st = icg_atomic_open(&af, path, err);
+    if (!st)
+        st = icg_plot_lines_to(series, count, title, ylabel, &af, err);
+    if (st) {
+        icg_atomic_abort(&af);
+        return st;
     }
-    return icg_atomic_rename(temp, path, err);
+    return icg_atomic_commit(&af, err);
 }

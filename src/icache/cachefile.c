@@ -514,11 +514,12 @@ static const icg_record *array_record(const void *records, size_t index)
     return (const icg_record *)records + index;
 }
 
-/* The one writer: header, `count` records from `source`, CRC-32, to a
- * temporary file renamed into place. */
-static icg_status write_file(const char *path, const icg_cache_header *header, size_t count, record_source get,
-                             const void *source, icg_error *err)
+/* The one writer: header, `count` records from `source`, CRC-32, into an
+ * open output, which the caller commits or aborts. */
+static icg_status write_records(icg_atomic_file *af, const icg_cache_header *header, size_t count, record_source get,
+                                const void *source, icg_error *err)
 {
+    const char *path = af->path;
     icg_cache_header h = *header;
     h.version = ICC_VERSION;
     h.record_size = ICC_RECORD_SIZE;
@@ -532,23 +533,16 @@ static icg_status write_file(const char *path, const icg_cache_header *header, s
     unsigned char *chunk = malloc((size_t)ICC_CHUNK_RECORDS * ICC_RECORD_SIZE);
     if (!chunk)
         return icg_error_set(err, ICG_ERR_NOMEM, "%s: out of memory", path);
-    icg_atomic_file af;
-    icg_status st = icg_atomic_open(&af, path, err);
-    if (st) {
-        free(chunk);
-        return st;
-    }
     unsigned char head[ICC_HEADER_SIZE];
     encode_header(head, &h);
     uint32_t crc = crc_update((uint32_t)crc32(0L, Z_NULL, 0), head, sizeof head);
-    if (fwrite(head, 1, sizeof head, af.fp) != sizeof head)
+    if (fwrite(head, 1, sizeof head, af->fp) != sizeof head)
         goto write_failed;
     for (size_t i = 0; i < count;) {
         size_t n = count - i < ICC_CHUNK_RECORDS ? count - i : ICC_CHUNK_RECORDS;
         for (size_t j = 0; j < n; j++) {
             const icg_record *r = get(source, i + j);
             if (!r || record_values_bad(r, h.options.bounces, why, sizeof why)) {
-                icg_atomic_abort(&af);
                 free(chunk);
                 return icg_error_set(err, ICG_ERR_IO, "%s: not written: record %zu: %s", path, i + j,
                                      r ? why : "missing");
@@ -556,22 +550,57 @@ static icg_status write_file(const char *path, const icg_cache_header *header, s
             encode_record(chunk + j * ICC_RECORD_SIZE, r);
         }
         crc = crc_update(crc, chunk, n * ICC_RECORD_SIZE);
-        if (fwrite(chunk, ICC_RECORD_SIZE, n, af.fp) != n)
+        if (fwrite(chunk, ICC_RECORD_SIZE, n, af->fp) != n)
             goto write_failed;
         i += n;
     }
     unsigned char trailer[ICC_TRAILER_SIZE];
     put_u32(trailer, crc);
-    if (fwrite(trailer, 1, sizeof trailer, af.fp) != sizeof trailer)
+    if (fwrite(trailer, 1, sizeof trailer, af->fp) != sizeof trailer)
         goto write_failed;
     free(chunk);
-    return icg_atomic_commit(&af, err);
+    return ICG_OK;
 
 write_failed:;
     int e = errno;
-    icg_atomic_abort(&af);
     free(chunk);
     return icg_error_set(err, ICG_ERR_IO, "%s: write failed: %s", path, strerror(e));
+}
+
+/* write_records to a file of its own, renamed into place. */
+static icg_status write_file(const char *path, const icg_cache_header *header, size_t count, record_source get,
+                             const void *source, icg_error *err)
+{
+    icg_atomic_file af;
+    icg_status st = icg_atomic_open(&af, path, err);
+    if (!st)
+        st = write_records(&af, header, count, get, source, err);
+    if (st) {
+        icg_atomic_abort(&af);
+        return st;
+    }
+    return icg_atomic_commit(&af, err);
+}
+
+static void cache_header(const icg_cache *cache, icg_cache_header *h)
+{
+    memset(h, 0, sizeof *h);
+    h->scene_hash = icg_cache_scene_hash(cache);
+    h->options = *icg_cache_options(cache);
+    icg_cache_bounds(cache, h->lo, h->hi);
+}
+
+icg_status icg_cache_file_save_to(icg_atomic_file *af, const icg_cache_header *header, const icg_record *records,
+                                  size_t count, icg_error *err)
+{
+    return write_records(af, header, count, array_record, records, err);
+}
+
+icg_status icg_cache_write_to(const icg_cache *cache, icg_atomic_file *af, icg_error *err)
+{
+    icg_cache_header h;
+    cache_header(cache, &h);
+    return write_records(af, &h, icg_cache_count(cache), cache_record, cache, err);
 }
 
 icg_status icg_cache_file_save(const char *path, const icg_cache_header *header, const icg_record *records,
@@ -583,9 +612,6 @@ icg_status icg_cache_file_save(const char *path, const icg_cache_header *header,
 icg_status icg_cache_write(const icg_cache *cache, const char *path, icg_error *err)
 {
     icg_cache_header h;
-    memset(&h, 0, sizeof h);
-    h.scene_hash = icg_cache_scene_hash(cache);
-    h.options = *icg_cache_options(cache);
-    icg_cache_bounds(cache, h.lo, h.hi);
+    cache_header(cache, &h);
     return write_file(path, &h, icg_cache_count(cache), cache_record, cache, err);
 }

@@ -10,6 +10,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "base/atomicfile.h"
 #include "base/error.h"
 #include "base/rng.h"
 
@@ -164,6 +165,9 @@ icg_status icg_cache_read_header(const char *path, bool verify, icg_cache_header
 
 /* Writes every record (base and new) to a temporary file renamed to `path`. */
 icg_status icg_cache_write(const icg_cache *cache, const char *path, icg_error *err);
+/* The same into an open output (one of a group), which the caller commits
+ * or aborts. */
+icg_status icg_cache_write_to(const icg_cache *cache, icg_atomic_file *af, icg_error *err);
 
 /* Writes `count` records in array order under a header's scene hash,
  * options and bounds (its version, sizes and count are ignored: the file
@@ -171,6 +175,8 @@ icg_status icg_cache_write(const icg_cache *cache, const char *path, icg_error *
  * `path`. A header or record that reading would refuse is not written. */
 icg_status icg_cache_file_save(const char *path, const icg_cache_header *header, const icg_record *records,
                                size_t count, icg_error *err);
+icg_status icg_cache_file_save_to(icg_atomic_file *af, const icg_cache_header *header, const icg_record *records,
+                                  size_t count, icg_error *err);
 
 /* `icgrid cache info|dump|verify FILE`: returns the exit status. */
 int icg_cache_command(int argc, char **argv);

@@ -1,7 +1,8 @@
 /* exr: OpenEXR files through the OpenEXR 3.1 C core library (OpenEXRCore).
  *
  * Writing: one scanline part, every channel half float, ZIP compression,
- * written under a temporary name and renamed into place.
+ * encoded in memory and then written to an atomic output (a temporary
+ * renamed into place, or a device or FIFO written through).
  * Reading: R, G and B of the first part, half or float, scanline or tiled
  * (full-resolution level), any compression the library decodes. */
 #include "image_internal.h"
@@ -222,41 +223,55 @@ static icg_status write_pixels(exr_context_t ctxt, const icg_image *img, const e
     return ICG_OK;
 }
 
-/* The library closes its descriptor without syncing; sync through a second
- * one so a crash after the rename cannot leave an empty file in place. */
-static icg_status sync_file(const char *temp, const char *path, icg_error *err)
+/* The encoded file, in memory: the library writes the chunk offset table
+ * last, at an offset before the chunks, which a FIFO or a pipe cannot take;
+ * so the file is assembled here and written out in one pass. (It is ZIP
+ * compressed half floats: less than the float image already in memory.) */
+typedef struct {
+    unsigned char *data;
+    uint64_t size, capacity;
+} exr_memory;
+
+static int64_t write_to_memory(exr_const_context_t ctxt, void *user, const void *buffer, uint64_t sz,
+                               uint64_t offset, exr_stream_error_func_ptr_t error_cb)
 {
-    int fd = open(temp, O_RDONLY | O_CLOEXEC);
-    if (fd < 0 || (fsync(fd) != 0 && errno != EINVAL)) {
-        int e = errno;
-        if (fd >= 0)
-            close(fd);
-        return icg_error_set(err, ICG_ERR_IO, "%s: cannot sync: %s", path, strerror(e));
+    exr_memory *m = user;
+    if (offset + sz > m->capacity) {
+        uint64_t cap = m->capacity ? m->capacity : 1 << 16;
+        while (cap < offset + sz)
+            cap *= 2;
+        unsigned char *data = cap <= SIZE_MAX ? realloc(m->data, (size_t)cap) : NULL;
+        if (!data) {
+            error_cb(ctxt, EXR_ERR_OUT_OF_MEMORY, "out of memory for the encoded file");
+            return -1;
+        }
+        memset(data + m->capacity, 0, (size_t)(cap - m->capacity));
+        m->data = data;
+        m->capacity = cap;
     }
-    close(fd);
-    return ICG_OK;
+    memcpy(m->data + offset, buffer, (size_t)sz);
+    if (offset + sz > m->size)
+        m->size = offset + sz;
+    return (int64_t)sz;
 }
 
-icg_status icg_image_write_exr(const icg_image *img, const char *path, icg_error *err)
+icg_status icg_image_write_exr_to(const icg_image *img, icg_atomic_file *af, icg_error *err)
 {
+    const char *path = af->path;
     icg_status st = check_image(img, path, err);
     if (st)
         return st;
     exr_source src[EXR_MAX_SOURCES];
     int nsrc = list_sources(img, src);
 
-    char temp[ICG_PATH_MAX];
-    st = icg_atomic_temp_name(path, temp, sizeof temp, err);
-    if (st)
-        return st;
-
-    /* Our own temporary name, not EXR_INTERMEDIATE_TEMP_FILE: the library's
-     * is "tmp.<pid>" + name, the same for two threads writing one path. */
+    exr_memory mem = {NULL, 0, 0};
     exr_context_t ctxt = NULL;
     exr_context_initializer_t init = exr_initializer();
-    exr_result_t rc = exr_start_write(&ctxt, temp, EXR_WRITE_FILE_DIRECTLY, &init);
+    init.user_data = &mem;
+    init.write_fn = write_to_memory;
+    exr_result_t rc = exr_start_write(&ctxt, path, EXR_WRITE_FILE_DIRECTLY, &init);
     if (rc) {
-        st = exr_fail(err, rc, ICG_ERR_LIB, path, "cannot create OpenEXR file");
+        st = exr_fail(err, rc, ICG_ERR_LIB, path, "cannot start an OpenEXR file");
     } else {
         st = write_header(ctxt, img, src, nsrc, path, err);
         if (!st)
@@ -268,13 +283,23 @@ icg_status icg_image_write_exr(const icg_image *img, const char *path, icg_error
         if (!st && rc)
             st = exr_fail(err, rc, ICG_ERR_LIB, path, "cannot finish OpenEXR file");
     }
+    if (!st && fwrite(mem.data, 1, (size_t)mem.size, af->fp) != mem.size)
+        st = icg_error_set(err, ICG_ERR_IO, "%s: write failed: %s", path, strerror(errno));
+    free(mem.data);
+    return st;
+}
+
+icg_status icg_image_write_exr(const icg_image *img, const char *path, icg_error *err)
+{
+    icg_atomic_file af;
+    icg_status st = icg_atomic_open(&af, path, err);
     if (!st)
-        st = sync_file(temp, path, err);
+        st = icg_image_write_exr_to(img, &af, err);
     if (st) {
-        unlink(temp);
+        icg_atomic_abort(&af);
         return st;
     }
-    return icg_atomic_rename(temp, path, err);
+    return icg_atomic_commit(&af, err);
 }
 
 /* ---- reading ------------------------------------------------------------ */

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
 icg_status icg_image_read_head(const char *path, unsigned char *head, size_t size, size_t *got, icg_error *err)
 {
@@ -56,6 +57,12 @@ static icg_status format_of(const char *path, image_format *f, icg_error *err)
             return ICG_OK;
         }
     }
+    /* /dev/null or a FIFO has a name that says nothing: the default format */
+    struct stat sb;
+    if (stat(path, &sb) == 0 && (S_ISCHR(sb.st_mode) || S_ISBLK(sb.st_mode) || S_ISFIFO(sb.st_mode))) {
+        *f = FORMAT_EXR;
+        return ICG_OK;
+    }
     return icg_error_set(err, ICG_ERR_INPUT,
                          "%s: unknown image format: name it .exr (OpenEXR) or .hdr or .pic (Radiance picture)", path);
 }
@@ -78,4 +85,13 @@ icg_status icg_image_write(const icg_image *img, const char *path, icg_error *er
     if (st)
         return st;
     return f == FORMAT_EXR ? icg_image_write_exr(img, path, err) : icg_image_write_rgbe(img, path, err);
+}
+
+icg_status icg_image_write_to(const icg_image *img, icg_atomic_file *af, icg_error *err)
+{
+    image_format f;
+    icg_status st = format_of(af->path, &f, err);
+    if (st)
+        return st;
+    return f == FORMAT_EXR ? icg_image_write_exr_to(img, af, err) : icg_image_write_rgbe_to(img, af, err);
 }

@@ -7,6 +7,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "base/atomicfile.h"
 #include "base/color.h"
 #include "base/error.h"
 
@@ -43,6 +44,9 @@ void icg_image_free(icg_image *img);
 /* Writes OpenEXR, half float, RGB plus every layer, ZIP compression, through a
  * temporary file renamed into place. */
 icg_status icg_image_write_exr(const icg_image *img, const char *path, icg_error *err);
+/* The same into an open output (icg_atomic_open or a group), which the
+ * caller commits or aborts; af->path names it in messages. */
+icg_status icg_image_write_exr_to(const icg_image *img, icg_atomic_file *af, icg_error *err);
 
 /* Reads the R, G, B channels of an OpenEXR file (half or float) into img.
  * Layers are not read. Errors name the file and say why. */
@@ -59,14 +63,18 @@ icg_status icg_image_read_rgbe(icg_image *img, const char *path, icg_error *err)
  * H +X W, through a temporary file renamed into place. Negative values and
  * NaN are written as 0, which RGBE cannot tell from them. */
 icg_status icg_image_write_rgbe(const icg_image *img, const char *path, icg_error *err);
+icg_status icg_image_write_rgbe_to(const icg_image *img, icg_atomic_file *af, icg_error *err);
 
 /* Reads an OpenEXR file or a Radiance picture, told apart by their first
  * bytes (the OpenEXR magic number, or #?RADIANCE / #?RGBE), not the name. */
 icg_status icg_image_read(icg_image *img, const char *path, icg_error *err);
 
 /* Writes img in the format the name's extension says: .exr OpenEXR, .hdr or
- * .pic a Radiance picture; any other is an error naming those. */
+ * .pic a Radiance picture; any other is an error naming those, except on a
+ * device or FIFO (-o /dev/null), whose name says nothing: OpenEXR there. */
 icg_status icg_image_write(const icg_image *img, const char *path, icg_error *err);
+/* The same into an open output, which the caller commits or aborts. */
+icg_status icg_image_write_to(const icg_image *img, icg_atomic_file *af, icg_error *err);
 
 /* Checks before long work that icg_image_write will take path, for an image
  * with extra layers or not. NULL path: nothing to check. */
@@ -75,5 +83,6 @@ icg_status icg_image_check_output(const char *path, bool layers, icg_error *err)
 /* Writes an 8-bit sRGB PNG preview: value * 2^exposure, clamped, sRGB curve. */
 icg_status icg_image_write_png(const icg_image *img, double exposure, const char *path,
                                icg_error *err);
+icg_status icg_image_write_png_to(const icg_image *img, double exposure, icg_atomic_file *af, icg_error *err);
 
 #endif

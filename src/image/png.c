@@ -79,9 +79,9 @@ static int encode(FILE *fp, const icg_image *img, double scale, png_bytep row, p
     return 0;
 }
 
-icg_status icg_image_write_png(const icg_image *img, double exposure, const char *path,
-                               icg_error *err)
+icg_status icg_image_write_png_to(const icg_image *img, double exposure, icg_atomic_file *af, icg_error *err)
 {
+    const char *path = af->path;
     if (!img->rgb || img->width < 1 || img->height < 1)
         return icg_error_set(err, ICG_ERR_INPUT, "%s: image has no pixels", path);
     if (!isfinite(exposure))
@@ -90,18 +90,24 @@ icg_status icg_image_write_png(const icg_image *img, double exposure, const char
     png_bytep row = malloc((size_t)img->width * 3);
     if (!row)
         return icg_error_set(err, ICG_ERR_NOMEM, "%s: out of memory for a PNG row", path);
+    png_failure f = {ICG_ERR_IO, ""};
+    int failed = encode(af->fp, img, exp2(exposure), row, &f);
+    free(row);
+    if (failed)
+        return icg_error_set(err, f.status, "%s: cannot write PNG: %s", path, f.message);
+    return ICG_OK;
+}
+
+icg_status icg_image_write_png(const icg_image *img, double exposure, const char *path,
+                               icg_error *err)
+{
     icg_atomic_file af;
     icg_status st = icg_atomic_open(&af, path, err);
+    if (!st)
+        st = icg_image_write_png_to(img, exposure, &af, err);
     if (st) {
-        free(row);
-        return st;
-    }
-    png_failure f = {ICG_ERR_IO, ""};
-    int failed = encode(af.fp, img, exp2(exposure), row, &f);
-    free(row);
-    if (failed) {
         icg_atomic_abort(&af);
-        return icg_error_set(err, f.status, "%s: cannot write PNG: %s", path, f.message);
+        return st;
     }
     return icg_atomic_commit(&af, err);
 }

@@ -277,8 +277,9 @@ static float storable(float v)
     return v > 0 ? (v < 1e38f ? v : 1e38f) : 0;
 }
 
-icg_status icg_image_write_rgbe(const icg_image *img, const char *path, icg_error *err)
+icg_status icg_image_write_rgbe_to(const icg_image *img, icg_atomic_file *af, icg_error *err)
 {
+    const char *path = af->path;
     if (!img->rgb || img->width < 1 || img->height < 1)
         return icg_error_set(err, ICG_ERR_INPUT, "%s: image has no pixels", path);
     if (img->layer_count > 0)
@@ -294,14 +295,22 @@ icg_status icg_image_write_rgbe(const icg_image *img, const char *path, icg_erro
         return icg_error_set(err, ICG_ERR_NOMEM, "%s: out of memory", path);
     for (size_t i = 0; i < n; i++)
         copy[i] = storable(img->rgb[i]);
-    icg_atomic_file af;
-    icg_status st = icg_atomic_open(&af, path, err);
-    if (!st && !stbi_write_hdr_to_func(write_bytes, af.fp, img->width, img->height, 3, copy)) {
-        icg_atomic_abort(&af);
+    icg_status st = ICG_OK;
+    if (!stbi_write_hdr_to_func(write_bytes, af->fp, img->width, img->height, 3, copy))
         st = icg_error_set(err, ICG_ERR_LIB, "%s: the Radiance picture writer failed", path);
-    } else if (!st) {
-        st = icg_atomic_commit(&af, err);
-    }
     free(copy);
     return st;
+}
+
+icg_status icg_image_write_rgbe(const icg_image *img, const char *path, icg_error *err)
+{
+    icg_atomic_file af;
+    icg_status st = icg_atomic_open(&af, path, err);
+    if (!st)
+        st = icg_image_write_rgbe_to(img, &af, err);
+    if (st) {
+        icg_atomic_abort(&af);
+        return st;
+    }
+    return icg_atomic_commit(&af, err);
 }

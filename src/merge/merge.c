@@ -191,8 +191,8 @@ static icg_status rank_shards(shard_info *s, size_t count, const icg_record *all
 
 /* ---- the merge ---- */
 
-icg_status icg_merge_files(const char *out, const char *const *paths, size_t count, bool quiet,
-                           icg_merge_stats *stats, icg_error *err)
+icg_status icg_merge_files_to(icg_atomic_file *out, const char *const *paths, size_t count, bool quiet,
+                              icg_merge_stats *stats, icg_error *err)
 {
     double t0 = icg_now();
     if (count == 0)
@@ -233,7 +233,7 @@ icg_status icg_merge_files(const char *out, const char *const *paths, size_t cou
     }
     double t2 = icg_now();
     if (!st)
-        st = icg_cache_file_save(out, &s[first].header, all, kept, err);
+        st = icg_cache_file_save_to(out, &s[first].header, all, kept, err);
     double t3 = icg_now();
     if (!st && stats)
         *stats = (icg_merge_stats){.shards = count,
@@ -248,4 +248,18 @@ icg_status icg_merge_files(const char *out, const char *const *paths, size_t cou
     free(all);
     free(s);
     return st;
+}
+
+icg_status icg_merge_files(const char *out, const char *const *paths, size_t count, bool quiet,
+                           icg_merge_stats *stats, icg_error *err)
+{
+    icg_atomic_file af;
+    icg_status st = icg_atomic_open(&af, out, err);
+    if (!st)
+        st = icg_merge_files_to(&af, paths, count, quiet, stats, err);
+    if (st) {
+        icg_atomic_abort(&af);
+        return st;
+    }
+    return icg_atomic_commit(&af, err);
 }

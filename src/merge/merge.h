@@ -52,6 +52,10 @@ icg_status icg_merge_records(const icg_ambient_options *opt, const float lo[3], 
  * progress bar and no notes on stderr. `stats` may be NULL. */
 icg_status icg_merge_files(const char *out, const char *const *shards, size_t count, bool quiet,
                            icg_merge_stats *stats, icg_error *err);
+/* The same into an open output (one of the merge job's group of outputs),
+ * which the caller commits or aborts. */
+icg_status icg_merge_files_to(icg_atomic_file *out, const char *const *shards, size_t count, bool quiet,
+                              icg_merge_stats *stats, icg_error *err);
 
 /* `icgrid merge -o OUT.icc [--stats F.json] [-q] SHARDS.icc...`: returns the
  * exit status (2 for bad input). */

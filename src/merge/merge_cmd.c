@@ -71,20 +71,15 @@ static long peak_memory_bytes(void)
     return getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss * 1024L : -1;
 }
 
-static icg_status write_stats(const char *path, const icg_merge_stats *s, double total_s, icg_error *err)
+static void write_stats(FILE *fp, const icg_merge_stats *s, double total_s)
 {
-    icg_atomic_file af;
-    icg_status st = icg_atomic_open(&af, path, err);
-    if (st)
-        return st;
-    fprintf(af.fp,
+    fprintf(fp,
             "{\n  \"command\": \"merge\",\n  \"shards\": %zu,\n  \"records_in\": %llu,\n  \"pruned\": %llu,\n"
             "  \"records_out\": %llu,\n  \"seconds\": {\"read\": %.6f, \"prune\": %.6f, \"write\": %.6f, "
             "\"total\": %.6f},\n  \"peak_memory_bytes\": %ld\n}\n",
             s->shards, (unsigned long long)s->records_in, (unsigned long long)s->pruned,
             (unsigned long long)s->records_out, s->seconds_read, s->seconds_prune, s->seconds_write, total_s,
             peak_memory_bytes());
-    return icg_atomic_commit(&af, err);
 }
 
 int icg_merge_command(int argc, char **argv)
@@ -107,17 +102,30 @@ int icg_merge_command(int argc, char **argv)
         st = icg_path_check_writable(a.output, "-o", &err);
     if (!st)
         st = icg_path_check_writable(a.stats, "--stats", &err);
+    /* The merged cache and the stats are one group: both reach their names
+     * or neither does. */
     icg_merge_stats stats;
+    icg_atomic_group outputs;
+    icg_atomic_group_init(&outputs);
+    icg_atomic_file *out = NULL, *stats_out = NULL;
     if (!st)
-        st = icg_merge_files(a.output, a.shards, a.shard_count, a.quiet, &stats, &err);
+        st = icg_atomic_group_open(&outputs, a.output, &out, &err);
+    if (!st)
+        st = icg_merge_files_to(out, a.shards, a.shard_count, a.quiet, &stats, &err);
+    if (!st && a.stats)
+        st = icg_atomic_group_open(&outputs, a.stats, &stats_out, &err);
+    if (!st && stats_out)
+        write_stats(stats_out->fp, &stats, icg_now() - t0);
+    if (!st)
+        st = icg_atomic_group_commit(&outputs, &err);
+    else
+        icg_atomic_group_abort(&outputs);
     if (!st) {
         printf("records: in %llu, pruned %llu, out %llu\n", (unsigned long long)stats.records_in,
                (unsigned long long)stats.pruned, (unsigned long long)stats.records_out);
         if (fflush(stdout) != 0 || ferror(stdout))
             st = icg_error_set(&err, ICG_ERR_IO, "writing to standard output failed");
     }
-    if (!st && a.stats)
-        st = write_stats(a.stats, &stats, icg_now() - t0, &err);
     free(a.shards);
     if (st) {
         fprintf(stderr, "icgrid merge: %s\n", err.message);

@@ -385,14 +385,10 @@ static void write_cache_stats(FILE *fp, const icg_cache *cache)
     fprintf(fp, "]},\n");
 }
 
-static icg_status write_stats(const render_args *a, const icg_scene *scene, const icg_cache *cache, int w, int h,
-                              double load_s, double total_s, const icg_render_stats *rs, icg_error *err)
+/* Write errors show when the output is finished (ferror). */
+static void write_stats(const render_args *a, const icg_scene *scene, const icg_cache *cache, int w, int h,
+                        double load_s, double total_s, const icg_render_stats *rs, FILE *fp)
 {
-    icg_atomic_file af;
-    icg_status st = icg_atomic_open(&af, a->stats, err);
-    if (st)
-        return st;
-    FILE *fp = af.fp;
     fprintf(fp, "{\n  \"command\": \"%s\",\n  \"frame\": %d,\n  \"scene_files\": [", a->prepass ? "prepass" : "render",
             a->frame);
     for (int i = 0; i < a->scene_count; i++) {
@@ -430,10 +426,8 @@ static icg_status write_stats(const render_args *a, const icg_scene *scene, cons
             (unsigned long long)rs->diffuse_rays, (unsigned long long)rs->specular_rays, (unsigned long long)total);
     fprintf(fp, "  \"rays_per_second\": %.1f,\n  \"peak_memory_bytes\": %ld\n}\n",
             rs->seconds > 0 ? (double)total / rs->seconds : 0.0, peak_memory_bytes());
-    return icg_atomic_commit(&af, err);
 }
 
-/* Outputs are checked before the render, so a typo costs seconds, not hours. */
 /* The irradiance cache of a render with -aa > 0 and -ab > 0: empty, or
  * -af's file when it exists, or --cache-in's as the read-only base. */
 static icg_status open_cache(render_args *a, const icg_scene *scene, icg_cache **cache, icg_error *err)
@@ -484,7 +478,7 @@ static bool stop_now(void *user, uint64_t pixels_done)
 
 /* The traced pixels as rendered, the others dark blue. */
 static icg_status write_preview(const render_args *a, const icg_image *img, const unsigned char *traced,
-                                icg_error *err)
+                                icg_atomic_file *af, icg_error *err)
 {
     icg_image p;
     icg_status st = icg_image_init(&p, img->width, img->height, err);
@@ -494,7 +488,7 @@ static icg_status write_preview(const render_args *a, const icg_image *img, cons
     for (size_t i = 0; i < (size_t)img->width * img->height; i++)
         for (int k = 0; k < 3; k++)
             p.rgb[3 * i + k] = traced[i] ? img->rgb[3 * i + k] : (float)((k == 2 ? 0.05 : 0.005) / scale);
-    st = icg_image_write_png(&p, a->exposure, a->preview, err);
+    st = icg_image_write_png_to(&p, a->exposure, af, err);
     icg_image_free(&p);
     return st;
 }
@@ -517,6 +511,36 @@ static icg_status render(const render_args *a, const icg_scene *scene, icg_cache
         st = icg_render_scheduled(scene, &a->view, w, h, &a->render, &sc, img, rs, err);
     free(order);
     return st;
+}
+
+/* Every output of the job is one group: each is written to its temporary,
+ * then all are renamed into place, or none is when any failed, so a job
+ * never leaves a frame without the stats or the cache that go with it. */
+static icg_status write_outputs(const render_args *a, const icg_scene *scene, const icg_cache *cache, int w, int h,
+                                const icg_image *img, const unsigned char *traced, double load_s, double t0,
+                                const icg_render_stats *rs, icg_error *err)
+{
+    icg_atomic_group g;
+    icg_atomic_group_init(&g);
+    icg_atomic_file *af = NULL;
+    icg_status st = ICG_OK;
+    if (a->output && !(st = icg_atomic_group_open(&g, a->output, &af, err)))
+        st = icg_image_write_to(img, af, err);
+    if (!st && a->preview && !(st = icg_atomic_group_open(&g, a->preview, &af, err)))
+        st = write_preview(a, img, traced, af, err);
+    if (!st && a->png && !(st = icg_atomic_group_open(&g, a->png, &af, err)))
+        st = icg_image_write_png_to(img, a->exposure, af, err);
+    if (!st && cache && a->cache_out && !(st = icg_atomic_group_open(&g, a->cache_out, &af, err)))
+        st = icg_cache_write_to(cache, af, err);
+    if (!st && cache && a->ambient_file && !(st = icg_atomic_group_open(&g, a->ambient_file, &af, err)))
+        st = icg_cache_write_to(cache, af, err);
+    if (!st && a->stats && !(st = icg_atomic_group_open(&g, a->stats, &af, err)))
+        write_stats(a, scene, cache, w, h, load_s, icg_now() - t0, rs, af->fp);
+    if (st) {
+        icg_atomic_group_abort(&g);
+        return st;
+    }
+    return icg_atomic_group_commit(&g, err);
 }
 
 static int run(int argc, char **argv, bool prepass)
@@ -542,6 +566,8 @@ static int run(int argc, char **argv, bool prepass)
         st = icg_error_set(&err, ICG_ERR_INPUT, "no shard file: give --cache-out SHARD.icc");
     if (!st && prepass && (a.ambient.accuracy == 0 || a.render.ambient_bounces == 0))
         st = icg_error_set(&err, ICG_ERR_INPUT, "pass 1 fills an irradiance cache: it needs -aa > 0 and -ab > 0");
+    /* Every output is checked before the render (no folder, a writable
+     * folder), so a typo costs seconds, not hours. */
     if (!st)
         st = icg_path_check_writable(a.preview, "--preview", &err);
     if (!st && a.scene_count == 0)
@@ -586,19 +612,9 @@ static int run(int argc, char **argv, bool prepass)
         icg_view_image_size(&a.view, a.xmax, a.ymax, a.pixel_aspect, &w, &h);
         st = render(&a, scene, cache, w, h, &img, &rs, &traced, &err);
     }
-    if (!st && a.output)
-        st = icg_image_write(&img, a.output, &err);
-    if (!st && a.preview)
-        st = write_preview(&a, &img, traced, &err);
+    if (!st)
+        st = write_outputs(&a, scene, cache, w, h, &img, traced, load_s, t0, &rs, &err);
     free(traced);
-    if (!st && a.png)
-        st = icg_image_write_png(&img, a.exposure, a.png, &err);
-    if (!st && cache && a.cache_out)
-        st = icg_cache_write(cache, a.cache_out, &err);
-    if (!st && cache && a.ambient_file)
-        st = icg_cache_write(cache, a.ambient_file, &err);
-    if (!st && a.stats)
-        st = write_stats(&a, scene, cache, w, h, load_s, icg_now() - t0, &rs, &err);
     icg_image_free(&img);
     icg_cache_free(cache);
     icg_scene_free(scene);

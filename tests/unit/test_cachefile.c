@@ -642,11 +642,13 @@ static void writing_where_it_cannot_fails_cleanly_and_leaves_nothing(void **stat
     assert_int_equal(icg_cache_write(c, path, &err), ICG_ERR_IO);
     assert_non_null(strstr(err.message, path));
 
-    /* a directory where the file should be: the rename fails, the temporary goes */
+    /* a directory where the file should be: refused before anything is
+     * written (the user's mistake: exit 2), no temporary */
     path_in_dir(path, sizeof path, "adir.icc");
     assert_int_equal(mkdir(path, 0755), 0);
-    assert_int_equal(icg_cache_write(c, path, &err), ICG_ERR_IO);
+    assert_int_equal(icg_cache_write(c, path, &err), ICG_ERR_INPUT);
     assert_non_null(strstr(err.message, path));
+    assert_non_null(strstr(err.message, "is a folder"));
     assert_int_equal(files_starting_with("adir.icc"), 1);
 
     /* a directory without write permission (root may write anyway) */

@@ -528,16 +528,17 @@ static void exr_write_into_a_missing_directory_is_an_io_error(void **state)
     icg_image_free(&img);
 }
 
-static void exr_write_that_cannot_rename_removes_its_temporary_file(void **state)
+static void exr_write_onto_a_folder_is_refused_leaving_no_temporary_file(void **state)
 {
-    /* A directory in the way makes the final rename fail. */
+    /* A folder in the way is refused before anything is written (it once
+     * made the final rename fail, after the whole write). */
     const char *path = file_in(state, "taken.exr");
     icg_image img;
     icg_error err;
     assert_int_equal(mkdir(path, 0700), 0);
     make_image(&img, 2, 2);
-    assert_int_equal(icg_image_write_exr(&img, path, &err), ICG_ERR_IO);
-    assert_non_null(strstr(err.message, path));
+    assert_int_equal(icg_image_write_exr(&img, path, &err), ICG_ERR_INPUT);
+    assert_non_null(strstr(err.message, "is a folder"));
     assert_int_equal(entries_in(state), 1);
     icg_image_free(&img);
 }
@@ -782,14 +783,15 @@ static void png_write_into_a_missing_directory_is_an_io_error(void **state)
     icg_image_free(&img);
 }
 
-static void png_write_that_cannot_rename_removes_its_temporary_file(void **state)
+static void png_write_onto_a_folder_is_refused_leaving_no_temporary_file(void **state)
 {
     const char *path = file_in(state, "taken.png");
     icg_image img;
     icg_error err;
     assert_int_equal(mkdir(path, 0700), 0);
     make_image(&img, 2, 2);
-    assert_int_equal(icg_image_write_png(&img, 0.0, path, &err), ICG_ERR_IO);
+    assert_int_equal(icg_image_write_png(&img, 0.0, path, &err), ICG_ERR_INPUT);
+    assert_non_null(strstr(err.message, "is a folder"));
     assert_int_equal(entries_in(state), 1);
     icg_image_free(&img);
 }
@@ -1184,7 +1186,7 @@ int main(void)
         T(exr_layers_round_trip_into_their_own_channels),
         T(exr_write_accepts_a_31_character_layer_name),
         T(exr_write_into_a_missing_directory_is_an_io_error),
-        T(exr_write_that_cannot_rename_removes_its_temporary_file),
+        T(exr_write_onto_a_folder_is_refused_leaving_no_temporary_file),
         T(exr_write_refuses_an_image_without_pixels),
         T(exr_read_accepts_float_channels_exactly),
         T(exr_read_accepts_tiled_files_with_partial_edge_tiles),
@@ -1200,7 +1202,7 @@ int main(void)
         T(png_preview_applies_exposure_clamp_and_the_srgb_curve),
         T(png_write_leaves_no_temporary_file),
         T(png_write_into_a_missing_directory_is_an_io_error),
-        T(png_write_that_cannot_rename_removes_its_temporary_file),
+        T(png_write_onto_a_folder_is_refused_leaving_no_temporary_file),
         T(png_write_refuses_a_non_finite_exposure),
         T(rgbe_round_trip_keeps_values_within_rgbe_precision),
         T(rgbe_write_is_a_top_row_first_picture_without_temporary_files),
