@@ -67,7 +67,7 @@ static const option_info options[] = {
     {"--coarse-shadows", NULL, 1, "0|1", "1: a light whose first 4 x 4 pieces and corners agree is taken as wholly blocked or visible, so only penumbrae trace every piece; 0: trace every piece (references; default 1)", 0},
     {"--allow-commands", NULL, 0, "", "run inline commands of the scene that are not built in (icgrid has xform and Radiance's generators) as programs, without a shell; off by default: scene files cannot run programs", 0},
     {"--seed", NULL, 1, "S", "another set of random streams and light positions (default 0)", 0},
-    {"-n", "--threads", 1, "N", "threads (default: every core); a brute-force image (-aa 0) does not depend on it, a cached one only with -n 1 (which records are made depends on timing)", 0},
+    {"-n", "--threads", 1, "N", "threads (default: every core). The image is the same for any N when no cache record is made: brute force (-aa 0 or -ab 0), or a frame whose every lookup a --cache-in cache answers (--stats: records_created 0). When records are made (an empty cache, -af, a pass-2 frame whose lookups miss) which ones, and so the image, depend on the threads' timing: the same run after run only with -n 1", 0},
     {"-o", "--output", 1, "FILE", "output frame: .exr OpenEXR (half RGB, --aov layers), .hdr or .pic Radiance picture (RGBE); prepass: the pixels traced, the rest black", 0},
     {"--stop-ratio", NULL, 1, "R", "stop when level-0 cache hits reach R x misses (default 10)", ONLY_PREPASS},
     {"--base-rays", NULL, 1, "N", "trace at least N primary rays before the stop rule applies (default 128)", ONLY_PREPASS},

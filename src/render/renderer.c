@@ -1,6 +1,9 @@
 /* renderer.c: a frame as 16x16 tiles handed out to threads through an atomic
- * counter; every pixel sample has its own random stream, so the image is the
- * same whatever the number of threads. Camera rays go to Embree in packets.
+ * counter; every pixel sample has its own random stream, so the image does
+ * not depend on the number of threads or the order of the tiles, as long as
+ * no cache record is made: which records a frame makes (and so what later
+ * lookups interpolate) depends on the threads' timing, so with records made
+ * only -n 1 is reproducible (docs/CACHE.md). Camera rays go to Embree in packets.
  * Pass 1 instead hands out chunks of a pixel order and stops when told. */
 #include <math.h>
 #include <pthread.h>
