@@ -196,35 +196,36 @@ static void print_index(const series *s)
     }
 }
 
-static icg_status write_csv(const bfm_args *a, icg_error *err)
+static icg_status write_csv(const bfm_args *a, icg_atomic_group *outputs, icg_error *err)
 {
-    icg_atomic_file af;
-    icg_status st = icg_atomic_open(&af, a->csv, err);
+    icg_atomic_file *out;
+    icg_status st = icg_atomic_group_open(outputs, a->csv, &out, err);
     if (st)
         return st;
-    fprintf(af.fp, "series,frame,file,brightness,bfm,tile_bfm,flicker_index\n");
+    FILE *fp = out->fp; /* write errors show when the group is committed */
+    fprintf(fp, "series,frame,file,brightness,bfm,tile_bfm,flicker_index\n");
     for (int i = 0; i < a->count; i++) {
         const series *s = &a->list[i];
         for (int t = 0; t < s->count; t++) {
             long number = icg_frame_number(s->files[t]);
-            fprintf(af.fp, "%s,%ld,%s,%.9g,", s->name, number >= 0 ? number : t, s->files[t], s->s.brightness[t]);
+            fprintf(fp, "%s,%ld,%s,%.9g,", s->name, number >= 0 ? number : t, s->files[t], s->s.brightness[t]);
             if (t == 0) {
-                fprintf(af.fp, ",,\n");
+                fprintf(fp, ",,\n");
                 continue;
             }
             double first, second;
             tile_means_at(&s->s, t, &first, &second);
-            fprintf(af.fp, "%.9g,%.9g,", s->bfm[t - 1], first);
+            fprintf(fp, "%.9g,%.9g,", s->bfm[t - 1], first);
             if (t + 1 < s->count)
-                fprintf(af.fp, "%.9g", second);
-            fprintf(af.fp, "\n");
+                fprintf(fp, "%.9g", second);
+            fprintf(fp, "\n");
         }
     }
-    return icg_atomic_commit(&af, err);
+    return ICG_OK;
 }
 
 /* Each frame's flicker index (the mean over its tiles) against frame. */
-static icg_status plot_index(const bfm_args *a, icg_error *err)
+static icg_status plot_index(const bfm_args *a, icg_atomic_group *outputs, icg_error *err)
 {
     icg_plot_series ps[MAX_SERIES];
     double *values[MAX_SERIES] = {0};
@@ -243,15 +244,18 @@ static icg_status plot_index(const bfm_args *a, icg_error *err)
         }
         ps[i] = (icg_plot_series){s->name, s->numbers, values[i], n}; /* numbers[t - 1]: frame t */
     }
+    icg_atomic_file *out = NULL;
     if (!st)
-        st = icg_plot_lines(ps, a->count, "Flicker index", "|B_j(t+1) - 2 B_jt + B_j(t-1)|, mean over tiles j",
-                            a->index_plot, err);
+        st = icg_atomic_group_open(outputs, a->index_plot, &out, err);
+    if (!st)
+        st = icg_plot_lines_to(ps, a->count, "Flicker index", "|B_j(t+1) - 2 B_jt + B_j(t-1)|, mean over tiles j",
+                               out, err);
     for (int i = 0; i < a->count; i++)
         free(values[i]);
     return st;
 }
 
-static icg_status write_heatmaps(const bfm_args *a, icg_error *err)
+static icg_status write_heatmaps(const bfm_args *a, icg_atomic_group *outputs, icg_error *err)
 {
     icg_status st = ICG_OK;
     for (int i = 0; i < a->count && !st; i++) {
@@ -272,8 +276,11 @@ static icg_status write_heatmaps(const bfm_args *a, icg_error *err)
         double top = 0;
         for (int j = 0; map && j < s->s.tiles_x * s->s.tiles_y; j++)
             top = isnan(map[j]) ? top : fmax(top, map[j]);
+        icg_atomic_file *out = NULL;
         if (!st)
-            st = icg_heatmap_write(map, s->s.tiles_x, s->s.tiles_y, cell, 0, path, err);
+            st = icg_atomic_group_open(outputs, path, &out, err);
+        if (!st)
+            st = icg_heatmap_write_to(map, s->s.tiles_x, s->s.tiles_y, cell, 0, out, err);
         free(map);
         if (!st)
             fprintf(stderr, "icgrid bfm: tile BFM heat map of %s in %s (brightest: %.3e)\n", s->name, path, top);
@@ -325,18 +332,30 @@ int icg_bfm_command(int argc, char **argv)
         if (a.index)
             print_index(&a.list[i]);
     }
+    /* --csv, the heat maps and the plots are one group: all reach their
+     * names or none does. */
+    icg_atomic_group outputs;
+    icg_atomic_group_init(&outputs);
     if (!st && a.csv)
-        st = write_csv(&a, &err);
+        st = write_csv(&a, &outputs, &err);
     if (!st && a.heatmap)
-        st = write_heatmaps(&a, &err);
+        st = write_heatmaps(&a, &outputs, &err);
     if (!st && a.plot) {
         icg_plot_series ps[MAX_SERIES];
         for (int i = 0; i < a.count; i++)
             ps[i] = (icg_plot_series){a.list[i].name, a.list[i].numbers, a.list[i].bfm, a.list[i].count - 1};
-        st = icg_plot_lines(ps, a.count, "Brightness Flickering Metric", "BFM_t = |B_t - B_{t-1}|", a.plot, &err);
+        icg_atomic_file *out = NULL;
+        st = icg_atomic_group_open(&outputs, a.plot, &out, &err);
+        if (!st)
+            st = icg_plot_lines_to(ps, a.count, "Brightness Flickering Metric", "BFM_t = |B_t - B_{t-1}|", out,
+                                   &err);
     }
     if (!st && a.index_plot)
-        st = plot_index(&a, &err);
+        st = plot_index(&a, &outputs, &err);
+    if (!st)
+        st = icg_atomic_group_commit(&outputs, &err);
+    else
+        icg_atomic_group_abort(&outputs);
     free_args(&a);
     if (st) {
         fprintf(stderr, "icgrid bfm: %s\n", err.message);

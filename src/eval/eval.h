@@ -114,6 +114,8 @@ icg_status icg_region_check(const icg_region *r, int width, int height, icg_erro
  * `cell` pixels square; NaN cells are grey. */
 icg_status icg_heatmap_write(const double *values, int columns, int rows, int cell, double scale,
                              const char *path, icg_error *err);
+icg_status icg_heatmap_write_to(const double *values, int columns, int rows, int cell, double scale,
+                                icg_atomic_file *af, icg_error *err);
 
 typedef struct {
     const char *name;

@@ -30,8 +30,8 @@ static void colour_of(double v, float rgb[3])
         rgb[k] = srgb_to_linear(ramp[i][k] + f * (ramp[i + 1][k] - ramp[i][k]));
 }
 
-icg_status icg_heatmap_write(const double *values, int columns, int rows, int cell, double scale,
-                             const char *path, icg_error *err)
+icg_status icg_heatmap_write_to(const double *values, int columns, int rows, int cell, double scale,
+                                icg_atomic_file *af, icg_error *err)
 {
     if (scale <= 0)
         for (int i = 0; i < columns * rows; i++)
@@ -46,7 +46,21 @@ icg_status icg_heatmap_write(const double *values, int columns, int rows, int ce
     for (int y = 0; y < img.height; y++)
         for (int x = 0; x < img.width; x++)
             colour_of(values[(y / cell) * columns + x / cell] / scale, img.rgb + 3 * ((size_t)y * img.width + x));
-    st = icg_image_write_png(&img, 0, path, err);
+    st = icg_image_write_png_to(&img, 0, af, err);
     icg_image_free(&img);
     return st;
+}
+
+icg_status icg_heatmap_write(const double *values, int columns, int rows, int cell, double scale,
+                             const char *path, icg_error *err)
+{
+    icg_atomic_file af;
+    icg_status st = icg_atomic_open(&af, path, err);
+    if (!st)
+        st = icg_heatmap_write_to(values, columns, rows, cell, scale, &af, err);
+    if (st) {
+        icg_atomic_abort(&af);
+        return st;
+    }
+    return icg_atomic_commit(&af, err);
 }
