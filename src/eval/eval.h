@@ -114,6 +114,8 @@ icg_status icg_region_check(const icg_region *r, int width, int height, icg_erro
  * `cell` pixels square; NaN cells are grey. */
 icg_status icg_heatmap_write(const double *values, int columns, int rows, int cell, double scale,
                              const char *path, icg_error *err);
+icg_status icg_heatmap_write_to(const double *values, int columns, int rows, int cell, double scale,
+                                icg_atomic_file *af, icg_error *err);
 
 typedef struct {
     const char *name;
@@ -126,6 +128,10 @@ typedef struct {
  * y axis labelled ylabel). */
 icg_status icg_plot_lines(const icg_plot_series *series, int count, const char *title, const char *ylabel,
                           const char *path, icg_error *err);
+/* The same into an open output (gnuplot writes to its temporary), which the
+ * caller commits or aborts. */
+icg_status icg_plot_lines_to(const icg_plot_series *series, int count, const char *title, const char *ylabel,
+                             icg_atomic_file *af, icg_error *err);
 
 /* `icgrid bfm` and `icgrid diff`. */
 int icg_bfm_command(int argc, char **argv);
