@@ -9,7 +9,9 @@
 #     irradiance, cached differently), and pass 2 hits the cache more often;
 #  3. idempotence: the same run again runs no job and touches no output;
 #     after deleting one frame and one shard, the shard and the frame come back,
-#     the merge is redone, and the other frames are rendered again exactly when
+#     the merge is redone exactly when the shard came back with other bytes
+#     (merged.icc records its shards' checksums), and the other frames are
+#     rendered again exactly when
 #     the new merged cache differs from the old one (frames must all come from
 #     one merged cache); a shard replaced by another valid one makes a new
 #     merged cache and every frame again;
@@ -142,6 +144,7 @@ shard_gone=$two/pass1/shard_$(printf %04d "$k_gone").icc
 shard_kept=$two/pass1/shard_$(printf %04d "${keys[0]}").icc
 frame_gone=$two/frames/frame_0003.exr
 cp -p "$two/merged.icc" "$tmp/merged.old.icc"
+cp -p "$shard_gone" "$tmp/shard.old.icc"
 t_kept=$(mtime "$shard_kept")
 t_merged=$(mtime "$two/merged.icc")
 declare -A t_frame=()
@@ -157,7 +160,13 @@ scripts/grid/pipeline --config "$two/config" >"$tmp/resume.log" 2>&1 || {
 "$ICGRID" diff "$frame_gone" "$frame_gone" >/dev/null || fail "the deleted frame did not come back"
 [[ $(mtime "$shard_kept") == "$t_kept" ]] || fail "the shard that was there was made again"
 grep -q '^pass 1: 1 job to run (1 already done)' "$tmp/resume.log" || fail "pass 1 did not run just one job"
-[[ $(mtime "$two/merged.icc") != "$t_merged" ]] || fail "the merge was not redone after a shard changed"
+# merged.icc records the checksums of its shards: a shard made again with the
+# same bytes leaves it valid, one with other bytes is merged again
+if cmp -s "$tmp/shard.old.icc" "$shard_gone"; then
+    [[ $(mtime "$two/merged.icc") == "$t_merged" ]] || fail "the merge was redone though the shard came back the same"
+else
+    [[ $(mtime "$two/merged.icc") != "$t_merged" ]] || fail "the merge was not redone after a shard changed"
+fi
 if cmp -s "$tmp/merged.old.icc" "$two/merged.icc"; then
     # The same merged cache again: only the deleted frame is rendered.
     echo "resume: the merged cache came out the same; only the deleted frame rendered again"
