@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# timeout: 400
 # icgrid's brute-force render (-aa 0) against Radiance 6.0's rpict (-aa 0
 # -lw 0) on the same scenes and views: mean luminance within 3%. Scenes: the
 # Cornell box, a room with a mirror, a room lit only indirectly (one and

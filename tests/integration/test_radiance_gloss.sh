@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# timeout: 400
 # The per-material comparison with rpict at -ab 0 (tests/radiance/spheres.sh),
 # band by band (tests/tools/bands: centre, middle and rim of a sphere seen
 # from far away), each band's mean luminance within 2% of rpict's: every

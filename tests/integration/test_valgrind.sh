@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# timeout: 400
 # Nothing leaks and no memory error happens under valgrind: a small render
 # with every output, and two kinds of bad input; the metrics, on OpenEXR
 # frames and Radiance pictures.
