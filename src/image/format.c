@@ -4,6 +4,7 @@
 #include "image_internal.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <strings.h>
@@ -31,8 +32,21 @@ icg_status icg_image_read(icg_image *img, const char *path, icg_error *err)
     icg_status st = icg_image_read_head(path, head, sizeof head, &n, err);
     if (st)
         return st;
-    if (n >= sizeof icg_exr_magic && !memcmp(head, icg_exr_magic, sizeof icg_exr_magic))
-        return icg_image_read_exr(img, path, err);
+    if (n >= sizeof icg_exr_magic && !memcmp(head, icg_exr_magic, sizeof icg_exr_magic)) {
+        if ((st = icg_image_read_exr(img, path, err)))
+            return st;
+        /* OpenEXR can hold NaN and infinity; no frame of icgrid's does, and
+         * every measure of one (diff, BFM) would come out NaN: refused */
+        size_t bad = 0, n3 = (size_t)img->width * (size_t)img->height * 3;
+        for (size_t i = 0; i < n3; i++)
+            bad += !isfinite(img->rgb[i]);
+        if (bad) {
+            icg_image_free(img);
+            return icg_error_set(err, ICG_ERR_INPUT, "%s: %zu of its %zu colour values are not finite numbers (NaN "
+                                 "or infinity)", path, bad, n3);
+        }
+        return ICG_OK;
+    }
     if ((n >= 11 && !memcmp(head, "#?RADIANCE\n", 11)) || (n >= 7 && !memcmp(head, "#?RGBE\n", 7)))
         return icg_image_read_rgbe(img, path, err);
     if (n == 0)

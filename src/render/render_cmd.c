@@ -520,6 +520,12 @@ static icg_status write_outputs(const render_args *a, const icg_scene *scene, co
                                 const icg_image *img, const unsigned char *traced, double load_s, double t0,
                                 const icg_render_stats *rs, icg_error *err)
 {
+    size_t bad = 0, n3 = (size_t)w * (size_t)h * 3;
+    for (size_t i = 0; i < n3; i++) /* no output rather than a silently wrong one */
+        bad += !isfinite(img->rgb[i]);
+    if (bad)
+        return icg_error_set(err, ICG_ERR_LIB, "the render gave %zu colour values that are not finite numbers; "
+                             "nothing was written (a fault of icgrid's: please report it with the scene)", bad);
     icg_atomic_group g;
     icg_atomic_group_init(&g);
     icg_atomic_file *af = NULL;

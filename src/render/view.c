@@ -300,8 +300,31 @@ static icg_status check_size(const icg_view *v, const char *which, double size, 
     return ICG_OK;
 }
 
+/* Every number of a view finite, and its point and clipping distances
+ * within what icgrid traces (ICG_COORD_MAX). */
+static icg_status check_range(const icg_view *v, icg_error *err)
+{
+    const struct {
+        const char *name;
+        const double *x;
+        int n;
+        double max;
+    } f[] = {{"-vp", v->vp, 3, ICG_COORD_MAX}, {"-vd", v->vd, 3, ICG_REAL_MAX}, {"-vu", v->vu, 3, ICG_REAL_MAX},
+             {"-vh", &v->vh, 1, ICG_COORD_MAX}, {"-vv", &v->vv, 1, ICG_COORD_MAX}, {"-vs", &v->vs, 1, ICG_REAL_MAX},
+             {"-vl", &v->vl, 1, ICG_REAL_MAX}, {"-vo", &v->vo, 1, ICG_COORD_MAX}, {"-va", &v->va, 1, ICG_COORD_MAX}};
+    for (size_t i = 0; i < sizeof f / sizeof f[0]; i++)
+        for (int k = 0; k < f[i].n; k++)
+            if (!(fabs(f[i].x[k]) <= f[i].max))
+                return icg_error_set(err, ICG_ERR_INPUT, "view %s: %g is beyond the %g icgrid can trace "
+                                     "(single-precision rays)", f[i].name, f[i].x[k], f[i].max);
+    return ICG_OK;
+}
+
 icg_status icg_view_setup(icg_view *v, icg_error *err)
 {
+    icg_status rst = check_range(v, err);
+    if (rst)
+        return rst;
     if (!strchr(view_types, (int)v->type) || !v->type)
         return icg_error_set(err, ICG_ERR_INPUT, "unknown view type '%c'; Radiance's are v l c h a s", (char)v->type);
     if (v->vo < -TINY || v->va < -TINY || (v->va > TINY && v->va <= v->vo))

@@ -73,8 +73,29 @@ bool icg_prototype_can_place(const icg_scene *s, const icg_prototype *p, const i
     return true;
 }
 
+static void grow_bounds(float lo[3], float hi[3], const float p[3])
+{
+    for (int k = 0; k < 3; k++) {
+        lo[k] = fminf(lo[k], p[k]);
+        hi[k] = fmaxf(hi[k], p[k]);
+    }
+}
+
 icg_status icg_instance_add(icg_scene *s, int prototype, const icg_xform *xf, int *material, icg_error *err)
 {
+    const icg_scene *g = s->prototypes[prototype].geometry;
+    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t v = 0; v < g->vertex_count; v++)
+        grow_bounds(lo, hi, g->vertices + 3 * v);
+    for (int c = 0; c < 8 && g->vertex_count; c++) { /* the placed box stays within what icgrid traces */
+        float corner[3] = {c & 1 ? hi[0] : lo[0], c & 2 ? hi[1] : lo[1], c & 4 ? hi[2] : lo[2]}, w[3];
+        icg_xform_point(xf, corner, w);
+        icg_status st = icg_check_point(w, err);
+        if (st) {
+            free(material);
+            return st;
+        }
+    }
     if (s->instance_count == s->instance_cap) {
         int cap = s->instance_cap ? 2 * s->instance_cap : 8;
         icg_instance *in = realloc(s->instances, (size_t)cap * sizeof *in);
@@ -102,14 +123,6 @@ void icg_instances_free(icg_scene *s)
     free(s->prototypes);
     free(s->instances);
     free(s->geom_instance);
-}
-
-static void grow_bounds(float lo[3], float hi[3], const float p[3])
-{
-    for (int k = 0; k < 3; k++) {
-        lo[k] = fminf(lo[k], p[k]);
-        hi[k] = fmaxf(hi[k], p[k]);
-    }
 }
 
 void icg_instances_bounds(icg_scene *s)

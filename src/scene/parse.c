@@ -192,6 +192,13 @@ static icg_status read_arguments(lexer *lx, primitive *p, icg_error *err)
         if (!isfinite(v))
             return icg_error_set(err, ICG_ERR_INPUT, "%s:%d: %s %s: real argument %d is not finite: '%s'",
                                  lx->path, lx->line, p->type, p->name, i + 1, word);
+        /* icgrid computes in single precision (up to 3.4e38): a larger value,
+         * or one that products of radiances and areas would carry past it,
+         * would turn into infinity and render black */
+        if (fabs(v) > ICG_REAL_MAX)
+            return icg_error_set(err, ICG_ERR_INPUT, "%s:%d: %s %s: real argument %d is %s, beyond the %g icgrid "
+                                 "computes with (single precision)", lx->path, lx->line, p->type, p->name, i + 1,
+                                 word, ICG_REAL_MAX);
         p->reals[i] = v;
     }
     return ICG_OK;

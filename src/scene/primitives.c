@@ -306,6 +306,19 @@ static icg_status add_polygon(icg_scene *s, const where *w, int material, int ns
 
 static float length3(const float v[3]) { return sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
+/* Adds a quadric whose box lies within what icgrid traces (ICG_COORD_MAX). */
+static icg_status put_quadric(icg_scene *s, const where *w, const icg_quadric *q, icg_error *err)
+{
+    float lo[3], hi[3];
+    icg_quadric_bounds(q, lo, hi);
+    icg_status st = icg_check_point(lo, err);
+    if (!st)
+        st = icg_check_point(hi, err);
+    if (st)
+        return icg_error_prefix(err, WHERE_FMT, WHERE_ARGS(w));
+    return icg_scene_add_quadric(s, q, err);
+}
+
 static icg_status add_quadric(icg_scene *s, const where *w, int material, int nstr, int nint,
                               int nreal, const double *r, const icg_xform *xf, icg_error *err)
 {
@@ -325,7 +338,7 @@ static icg_status add_quadric(icg_scene *s, const where *w, int material, int ns
         a[0] = (float)r[0], a[1] = (float)r[1], a[2] = (float)r[2];
         icg_xform_point(xf, a, q.p0);
         q.r0 = q.r1 = (float)fabs(r[3]) * xf->scale;
-        return icg_scene_add_quadric(s, &q, err);
+        return put_quadric(s, w, &q, err);
     }
     if (!strcmp(t, "ring")) {
         if ((st = check_counts(w, nstr, nint, nreal, 8, err)))
@@ -346,7 +359,7 @@ static icg_status add_quadric(icg_scene *s, const where *w, int material, int ns
             q.axis[i] /= xf->inverted ? -l : l;
         q.r0 = (float)r0 * xf->scale;
         q.r1 = (float)r1 * xf->scale;
-        if ((st = icg_scene_add_quadric(s, &q, err)))
+        if ((st = put_quadric(s, w, &q, err)))
             return st;
         return s->materials[material].type == ICG_MAT_MIRROR
                    ? icg_scene_add_mirror_ring(s, (int)s->quadric_count - 1, err)
@@ -376,7 +389,7 @@ static icg_status add_quadric(icg_scene *s, const where *w, int material, int ns
         q.axis[i] /= q.length;
     q.r0 = (float)r0 * xf->scale;
     q.r1 = (float)r1 * xf->scale;
-    return icg_scene_add_quadric(s, &q, err);
+    return put_quadric(s, w, &q, err);
 }
 
 static icg_status add_source(icg_scene *s, const where *w, int material, int nstr, int nint,
@@ -398,8 +411,8 @@ static icg_status add_source(icg_scene *s, const where *w, int material, int nst
     memset(&ds, 0, sizeof ds);
     icg_xform_vector(xf, d, ds.dir);
     float l = length3(ds.dir);
-    if (!(l > 0))
-        return bad(err, w, "direction must not be zero");
+    if (!(l > 0) || !isfinite(l))
+        return bad(err, w, "direction must not be zero (nor so long its length overflows)");
     for (int i = 0; i < 3; i++)
         ds.dir[i] /= l;
     double half = r[3] * M_PI / 360.0;

@@ -75,9 +75,22 @@ static int find_modifier(const icg_scene *s, const char *name, bool pattern)
 int icg_scene_find_material(const icg_scene *s, const char *name) { return find_modifier(s, name, false); }
 int icg_scene_find_pattern(const icg_scene *s, const char *name) { return find_modifier(s, name, true); }
 
+icg_status icg_check_point(const float p[3], icg_error *err)
+{
+    for (int k = 0; k < 3; k++)
+        if (!(fabsf(p[k]) <= ICG_COORD_MAX))
+            return icg_error_set(err, ICG_ERR_INPUT, "a point at (%g, %g, %g) lies beyond the %g scene units icgrid "
+                                 "can trace (single-precision rays); move or scale the scene", (double)p[0],
+                                 (double)p[1], (double)p[2], ICG_COORD_MAX);
+    return ICG_OK;
+}
+
 icg_status icg_scene_add_vertex(icg_scene *s, const float p[3], const float *normal,
                                 uint32_t *index, icg_error *err)
 {
+    icg_status pst = icg_check_point(p, err);
+    if (pst)
+        return pst;
     if (s->vertex_count >= UINT32_MAX)
         return icg_error_set(err, ICG_ERR_INPUT, "too many vertices (more than %u)", UINT32_MAX);
     size_t need = s->vertex_count + 1, cap = s->vertex_cap, c2 = cap, c3 = cap;

@@ -213,6 +213,19 @@ float icg_ray_offset(const float p[3], float t);
 
 typedef struct icg_scene icg_scene;
 
+/* The largest coordinate icgrid traces, in scene units, after every
+ * transform: Embree's single-precision rays are valid only within about
+ * 1.8e18, and rays start at hit points plus offsets, so scenes and views
+ * are kept a thousand times inside that. Beyond it a scene or a view is
+ * refused; long before it, float positions lose detail (at 1e7 a float
+ * is good to about 1 unit). */
+#define ICG_COORD_MAX 1e15
+
+/* The largest real argument a scene may give (a radiance, a reflectance,
+ * a coordinate before its transform): float's range is 3.4e38, and
+ * radiance times solid angle times reflectance must stay inside it. */
+#define ICG_REAL_MAX 1e30
+
 /* Options of scene loading. */
 typedef struct {
     bool allow_commands; /* run inline commands that are not built in, as programs without a shell

@@ -108,6 +108,10 @@ struct icg_scene {
     unsigned geom_instance_count;
 };
 
+/* Fails, saying so, when a point (world space) is not finite or lies beyond
+ * ICG_COORD_MAX. */
+icg_status icg_check_point(const float p[3], icg_error *err);
+
 /* Builders; each returns ICG_ERR_NOMEM on allocation failure. */
 icg_status icg_scene_add_material(icg_scene *s, const icg_material *m, icg_error *err);
 /* Index of the material of that name, or -1 when there is none or the

@@ -363,6 +363,22 @@ static void exr_round_trip_keeps_values_within_half_precision(void **state)
     icg_image_free(&back);
 }
 
+/* A frame of NaN or infinity is refused when it is read: every measure of it
+ * (diff, BFM) would be NaN and pass as a number (issue 14, 9). */
+static void reading_refuses_a_frame_that_is_not_finite(void **state)
+{
+    const char *path = file_in(state, "nan.exr");
+    icg_image img, back;
+    icg_error err;
+    make_image(&img, 8, 4);
+    img.rgb[5] = NAN;
+    img.rgb[17] = INFINITY;
+    assert_int_equal(icg_image_write_exr(&img, path, &err), ICG_OK);
+    assert_int_equal(icg_image_read(&back, path, &err), ICG_ERR_INPUT);
+    assert_non_null(strstr(err.message, "2 of its 96 colour values are not finite"));
+    icg_image_free(&img);
+}
+
 static void exr_write_leaves_no_temporary_file(void **state)
 {
     const char *path = file_in(state, "only.exr");
@@ -1179,6 +1195,7 @@ int main(void)
         T(add_layer_refuses_bad_channel_counts_and_names),
         T(add_layer_refuses_more_than_the_maximum_layers),
         T(exr_round_trip_keeps_values_within_half_precision),
+        T(reading_refuses_a_frame_that_is_not_finite),
         T(exr_write_leaves_no_temporary_file),
         T(exr_write_replaces_an_existing_file),
         T(exr_write_is_half_zip_with_the_image_as_data_window),
