@@ -8,6 +8,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "base/input.h"
 #include "base/hash.h"
 #include "cal/cal_internal.h"
 
@@ -286,9 +287,10 @@ static bool find_file(const char *name, const char *dir, char *out, size_t size)
 
 static icg_status read_all(const char *path, char **text, icg_error *err)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return icg_error_set(err, ICG_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    FILE *f;
+    icg_status opened = icg_input_open(path, "rb", "function file", &f, NULL, err);
+    if (opened)
+        return opened;
     char *buf = NULL;
     size_t n = 0, cap = 0;
     for (;;) {

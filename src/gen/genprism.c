@@ -4,6 +4,7 @@
  * the vector -l (default 0 0 1).  -r rounds the edges with cylinders and
  * spheres, -c treats the polygon as closed already (no side from the last
  * point back to the first), -e leaves out the ends. */
+#include "base/input.h"
 #include "gen/gen_internal.h"
 
 #include <ctype.h>
@@ -54,9 +55,9 @@ static icg_status read_points(prism *p, const char *file, const char *dir, icg_e
     icg_status st = icg_path_join(dir ? dir : "", file, path, sizeof path, err);
     if (st)
         return icg_error_prefix(err, "genprism: ");
-    FILE *fp = fopen(path, "r");
-    if (!fp)
-        return icg_error_set(err, ICG_ERR_INPUT, "genprism: cannot open the point file %s: %s", path, strerror(errno));
+    FILE *fp;
+    if (icg_input_open(path, "r", "point file", &fp, NULL, err))
+        return icg_error_prefix(err, "genprism: ");
     int cap = 0;
     char word[2][128];
     for (;;) {

@@ -9,6 +9,7 @@
  * n, sampled at the centres), and when x, y and z all name the same file it
  * holds x y z triplets.  m and n are expressions too.  -o (Wavefront .OBJ)
  * is refused: it is not scene text. */
+#include "base/input.h"
 #include "gen/gen_internal.h"
 
 #include <ctype.h>
@@ -160,9 +161,9 @@ static icg_status load_data(surface *sf, const char *file, const char *path, int
     d->v = malloc(want * sizeof *d->v);
     if (!d->v)
         return icg_error_set(err, ICG_ERR_NOMEM, PROG ": out of memory for %zu data values", want);
-    FILE *fp = fopen(path, "r");
-    if (!fp)
-        return icg_error_set(err, ICG_ERR_INPUT, PROG ": cannot open the data file '%s': %s", file, strerror(errno));
+    FILE *fp;
+    if (icg_input_open(path, "r", "data file", &fp, NULL, err))
+        return icg_error_prefix(err, PROG ": ");
     char word[128];
     bool extra = false;
     icg_status st = ICG_OK;

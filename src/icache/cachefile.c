@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 #include <zlib.h>
 
+#include "base/input.h"
 #include "base/atomicfile.h"
 #include "icache.h"
 
@@ -271,20 +272,11 @@ static icg_status load(const char *path, icg_cache_header *header, icg_record **
         *records = NULL;
         verify = true;
     }
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return icg_error_set(err, ICG_ERR_INPUT, "%s: cannot open: %s", path, strerror(errno));
-    struct stat sb;
-    if (fstat(fileno(fp), &sb) != 0) {
-        int e = errno;
-        fclose(fp);
-        return icg_error_set(err, ICG_ERR_IO, "%s: cannot stat: %s", path, strerror(e));
-    }
-    if (!S_ISREG(sb.st_mode)) {
-        fclose(fp);
-        return icg_error_set(err, ICG_ERR_INPUT, "%s: not a cache file (not a regular file)", path);
-    }
-    uint64_t file_size = (uint64_t)sb.st_size;
+    FILE *fp;
+    uint64_t file_size;
+    icg_status opened = icg_input_open(path, "rb", "cache file", &fp, &file_size, err);
+    if (opened)
+        return opened;
     unsigned char head[ICC_HEADER_SIZE];
     size_t head_len = file_size < ICC_HEADER_SIZE ? (size_t)file_size : ICC_HEADER_SIZE;
     icg_status st = read_exact(fp, path, head, head_len, err);

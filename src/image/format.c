@@ -1,6 +1,7 @@
 /* format: which file format a frame is in. Reading goes by the first bytes,
  * since names say little (Radiance pictures are .hdr, .pic or anything);
  * writing goes by the extension, which is how the user chooses. */
+#include "base/input.h"
 #include "image_internal.h"
 
 #include <errno.h>
@@ -10,10 +11,10 @@
 
 icg_status icg_image_read_head(const char *path, unsigned char *head, size_t size, size_t *got, icg_error *err)
 {
-    FILE *fp = fopen(path, "rb");
-    if (!fp) /* a missing or forbidden file is the caller's input; anything else the system's */
-        return icg_error_set(err, errno == ENOENT || errno == ENOTDIR || errno == EACCES ? ICG_ERR_INPUT : ICG_ERR_IO,
-                             "%s: cannot open: %s", path, strerror(errno));
+    FILE *fp;
+    icg_status opened = icg_input_open(path, "rb", "image", &fp, NULL, err);
+    if (opened)
+        return opened;
     *got = fread(head, 1, size, fp);
     int e = errno, failed = ferror(fp);
     fclose(fp);

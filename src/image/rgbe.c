@@ -21,6 +21,7 @@
 #include <stb_image.h>
 #include <stb_image_write.h>
 
+#include "base/input.h"
 #include "base/atomicfile.h"
 
 /* ---- the file's bytes --------------------------------------------------- */
@@ -29,10 +30,10 @@ static icg_status read_file(const char *path, unsigned char **buf, size_t *size,
 {
     *buf = NULL;
     *size = 0;
-    FILE *fp = fopen(path, "rb");
-    if (!fp) /* a missing or forbidden file is the caller's input; anything else the system's */
-        return icg_error_set(err, errno == ENOENT || errno == ENOTDIR || errno == EACCES ? ICG_ERR_INPUT : ICG_ERR_IO,
-                             "%s: cannot open: %s", path, strerror(errno));
+    FILE *fp;
+    icg_status opened = icg_input_open(path, "rb", "image", &fp, NULL, err);
+    if (opened)
+        return opened;
     size_t cap = 1 << 16, n = 0;
     unsigned char *b = malloc(cap);
     icg_status st = b ? ICG_OK : icg_error_set(err, ICG_ERR_NOMEM, "%s: out of memory", path);

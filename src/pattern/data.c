@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/input.h"
 #include "pattern.h"
 
 #define MAX_DATA_VALUES (64L << 20) /* 256 MiB of floats: a data file, not a disk */
@@ -95,9 +96,10 @@ static icg_status read_dimension(reader *r, icg_data_dim *d, int k, long *total,
 icg_status icg_data_load(const char *path, icg_data **out, icg_error *err)
 {
     *out = NULL;
-    reader r = {.path = path, .fp = fopen(path, "r"), .line = 1};
-    if (!r.fp)
-        return icg_error_set(err, ICG_ERR_INPUT, "%s: cannot open data file: %s", path, strerror(errno));
+    reader r = {.path = path, .line = 1};
+    icg_status opened = icg_input_open(path, "r", "data file", &r.fp, NULL, err);
+    if (opened)
+        return opened;
     icg_data *d = calloc(1, sizeof *d);
     icg_status st = d ? ICG_OK : icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
     double dims = 0;

@@ -19,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/input.h"
 #include "pattern.h"
 
 #define MAX_GLYPH_VERTICES 32000         /* Radiance's limit for one glyph */
@@ -194,9 +195,10 @@ static icg_status read_glyph(reader *r, icg_font *f, int code, long *vertices, l
 icg_status icg_font_load(const char *path, icg_font **out, icg_error *err)
 {
     *out = NULL;
-    reader r = {.path = path, .fp = fopen(path, "r"), .line = 1};
-    if (!r.fp)
-        return icg_error_set(err, ICG_ERR_INPUT, "%s: cannot open font file: %s", path, strerror(errno));
+    reader r = {.path = path, .line = 1};
+    icg_status opened = icg_input_open(path, "r", "font file", &r.fp, NULL, err);
+    if (opened)
+        return opened;
     icg_font *f = calloc(1, sizeof *f);
     icg_status st = f ? ICG_OK : icg_error_set(err, ICG_ERR_NOMEM, "out of memory reading %s", path);
     long vertices = 0, crossings = 0;

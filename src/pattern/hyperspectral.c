@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/input.h"
 #include "pattern.h"
 
 #define MAX_VALUES (64L << 20) /* as data files: 256 MiB of floats */
@@ -107,9 +108,10 @@ static icg_status parse_header(FILE *fp, const char *path, int *nc, double wl[2]
 icg_status icg_hyperspectral_load(const char *path, icg_data **out, double wl[2], icg_error *err)
 {
     *out = NULL;
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return icg_error_set(err, ICG_ERR_INPUT, "%s: cannot open hyperspectral picture: %s", path, strerror(errno));
+    FILE *fp;
+    icg_status opened = icg_input_open(path, "rb", "hyperspectral picture", &fp, NULL, err);
+    if (opened)
+        return opened;
     int nc, line;
     double aspect;
     icg_status st = parse_header(fp, path, &nc, wl, &aspect, &line, err);

@@ -34,6 +34,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/input.h"
 #include "pattern.h"
 
 #define MIN_BUCKET 64 /* font units */
@@ -416,9 +417,10 @@ icg_status icg_text_from_words(const char *font_path, const char *const *words, 
  * stays, as in Radiance; a NUL byte ends a line's text). */
 static icg_status read_text_file(const char *path, line_list *l, icg_error *err)
 {
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return icg_error_set(err, ICG_ERR_INPUT, "%s: cannot open text file: %s", path, strerror(errno));
+    FILE *fp;
+    icg_status opened = icg_input_open(path, "rb", "text file", &fp, NULL, err);
+    if (opened)
+        return opened;
     char *buf = malloc(ICG_TEXT_MAX_LINE + 1);
     if (!buf) {
         fclose(fp);

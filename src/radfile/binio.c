@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/input.h"
 #include "radfile_internal.h"
 
 icg_status icg_octree_in_open(icg_octree_in *in, const char *path, const char *what,
@@ -15,9 +16,10 @@ icg_status icg_octree_in_open(icg_octree_in *in, const char *path, const char *w
     memset(in, 0, sizeof *in);
     in->path = path;
     in->what = what;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return icg_error_set(err, ICG_ERR_IO, "%s: cannot open %s: %s", path, what, strerror(errno));
+    FILE *f;
+    icg_status opened = icg_input_open(path, "rb", what, &f, NULL, err);
+    if (opened)
+        return opened;
     icg_status st = ICG_OK;
     long end = -1;
     if (fseek(f, 0, SEEK_END) != 0 || (end = ftell(f)) < 0 || fseek(f, 0, SEEK_SET) != 0) {

@@ -196,7 +196,7 @@ genbox: -o writes a Wavefront|genbox m n 1 2 3 -o
 genbox: the bevel or rounding|genbox m n 1 2 3 -b .6
 genprism: not enough vertices|genprism m n 2 0 0 1 1
 genprism: 3 points need 6 coordinates|genprism m n 3 0 0 1 0 1
-genprism: cannot open the point file|genprism m n missing.pts
+missing.pts: cannot open point file|genprism m n missing.pts
 genprism: illegal extrusion vector|genprism m n 3 0 0 1 0 0 1 -l 1 1 0
 genprism: rounding greater than height|genprism m n 3 0 0 1 0 0 1 -r 2
 genprism: degenerate side|genprism m n 3 0 0 0 0 1 1 -r .1

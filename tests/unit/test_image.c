@@ -661,7 +661,9 @@ static void exr_read_refuses_a_directory(void **state)
     fixture *fx = *state;
     icg_image img;
     icg_error err;
-    assert_int_equal(icg_image_read_exr(&img, fx->dir, &err), ICG_ERR_IO);
+    /* the user's mistake, exit status 2, and said in so many words */
+    assert_int_equal(icg_image_read_exr(&img, fx->dir, &err), ICG_ERR_INPUT);
+    assert_non_null(strstr(err.message, "is a folder, not an image"));
 }
 
 static void exr_read_refuses_a_file_with_a_bad_header(void **state)

@@ -187,7 +187,8 @@ static void wrong_kinds_of_file_are_named(void **state)
     assert_non_null(strstr(err.message, "Radiance_octree"));
     assert_int_equal(icg_rtm_read(data("tiny.rad"), &m, &err), ICG_ERR_INPUT);
     assert_non_null(strstr(err.message, "#?"));
-    assert_int_equal(icg_octree_read(data("no such file"), &s, &err), ICG_ERR_IO);
+    /* a missing file is the user's mistake (exit status 2), as for every input */
+    assert_int_equal(icg_octree_read(data("no such file"), &s, &err), ICG_ERR_INPUT);
     assert_non_null(strstr(err.message, "no such file"));
 }
 
