@@ -28,6 +28,8 @@ static void usage(FILE *fp)
             "  -o PATH.vf        write the path there (default: standard output)\n"
             "  --check           report the first pair of frames whose connecting segment\n"
             "                    hits the scene's geometry (exit 1), or 'ok' (exit 0)\n"
+            "  --max-scene-bytes N, --max-primitives N\n"
+            "                    --check: the caps on reading the scene, as icgrid render's\n"
             "  -h, --help        this help\n");
 }
 
@@ -60,15 +62,15 @@ static icg_status write_path(const icg_view *frames, int n, const char *out, icg
 }
 
 /* The segment between consecutive view points must not hit anything. */
-static icg_status check_path(const char *path, const char *const *scenes, int scene_count, int *crossings,
-                             icg_error *err)
+static icg_status check_path(const char *path, const char *const *scenes, int scene_count,
+                             const icg_scene_options *so, int *crossings, icg_error *err)
 {
     icg_view *v = NULL;
     int n = 0;
     icg_status st = icg_view_file_all(path, &v, &n, err);
     icg_scene *scene = NULL;
     if (!st)
-        st = icg_scene_load(&scene, scenes, scene_count, err);
+        st = icg_scene_load_with(&scene, scenes, scene_count, so, err);
     *crossings = 0;
     for (int i = 0; !st && i + 1 < n; i++) {
         float org[3], dir[3];
@@ -104,6 +106,7 @@ int icg_path_command(int argc, char **argv)
     icg_error err;
     icg_error_clear(&err);
     icg_path_options opt = {0, 0, 0};
+    icg_scene_options scene_options = {.allow_commands = false};
     const char *out = NULL;
     bool check = false;
     const char **files = calloc((size_t)argc, sizeof *files);
@@ -119,6 +122,9 @@ int icg_path_command(int argc, char **argv)
             return 0;
         } else if (!strcmp(a, "--check")) {
             check = true;
+        } else if (!strcmp(a, "--max-scene-bytes") || !strcmp(a, "--max-primitives")) {
+            st = has_value ? icg_scene_cap_option(a, argv[++i], &scene_options, &err)
+                           : icg_error_set(&err, ICG_ERR_INPUT, "%s needs a value", a);
         } else if (!strcmp(a, "--frames") || !strcmp(a, "--speed") || !strcmp(a, "--turn-weight") || !strcmp(a, "-o")) {
             if (!has_value) {
                 st = icg_error_set(&err, ICG_ERR_INPUT, "%s needs a value", a);
@@ -152,7 +158,7 @@ int icg_path_command(int argc, char **argv)
             st = icg_error_set(&err, ICG_ERR_INPUT, "--check needs a path and the scene files: --check PATH.vf SCENE...");
         int crossings = 0;
         if (!st)
-            st = check_path(files[0], files + 1, file_count - 1, &crossings, &err);
+            st = check_path(files[0], files + 1, file_count - 1, &scene_options, &crossings, &err);
         free(files);
         if (st)
             return fail(&err);

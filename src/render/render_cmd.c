@@ -10,6 +10,7 @@
 
 #include "base/number.h"
 #include "base/atomicfile.h"
+#include "base/input.h"
 #include "base/path.h"
 #include "base/progress.h"
 #include "base/sobol.h"
@@ -66,6 +67,8 @@ static const option_info options[] = {
     {"-dp", "--direct-pretest", 1, "N", "pretest density: virtual sources that none of about N rays per steradian reaches are dropped (Radiance -dp, default 512; 0: keep every one)", 0},
     {"--coarse-shadows", NULL, 1, "0|1", "1: a light whose first 4 x 4 pieces and corners agree is taken as wholly blocked or visible, so only penumbrae trace every piece; 0: trace every piece (references; default 1)", 0},
     {"--allow-commands", NULL, 0, "", "run inline commands of the scene that are not built in (icgrid has xform and Radiance's generators) as programs, without a shell; off by default: scene files cannot run programs", 0},
+    {"--max-scene-bytes", NULL, 1, "N", "stop reading the scene past N bytes in all, each file counted every time it is read (an include loop or bomb); default 4294967296 (4 GiB)", 0},
+    {"--max-primitives", NULL, 1, "N", "stop reading the scene past N primitives (generators' and octrees' counted; mesh triangles not); default 100000000", 0},
     {"--seed", NULL, 1, "S", "another set of random streams and light positions (default 0)", 0},
     {"-n", "--threads", 1, "N", "threads (default: every core); a brute-force image (-aa 0) does not depend on it, a cached one only with -n 1 (which records are made depends on timing)", 0},
     {"-o", "--output", 1, "FILE", "output frame: .exr OpenEXR (half RGB, --aov layers), .hdr or .pic Radiance picture (RGBE); prepass: the pixels traced, the rest black", 0},
@@ -121,7 +124,7 @@ typedef struct {
     double pixel_aspect;
     const char *output, *png, *stats;
     const char *ambient_file, *cache_in, *cache_out;
-    bool allow_commands;
+    icg_scene_options scene;    /* --allow-commands, --max-scene-bytes, --max-primitives */
     icg_ambient_options ambient;
     bool prepass;               /* icgrid prepass */
     double stop_ratio;          /* --stop-ratio */
@@ -285,7 +288,9 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
     } else if (!strcmp(n, "-q")) {
         a->render.quiet = true;
     } else if (!strcmp(n, "--allow-commands")) {
-        a->allow_commands = true;
+        a->scene.allow_commands = true;
+    } else if (!strcmp(n, "--max-scene-bytes") || !strcmp(n, "--max-primitives")) {
+        return icg_scene_cap_option(n, v, &a->scene, err);
     } else if (!strcmp(n, "-h")) {
         a->help = true;
     } else if (!strcmp(n, "-vf")) {
@@ -560,6 +565,10 @@ static int run(int argc, char **argv, bool prepass)
         st = icg_path_check_writable(a.cache_out, "--cache-out", &err);
     if (!st)
         st = icg_path_check_writable(a.ambient_file, "-af", &err);
+    if (!st) /* read after the scene is loaded: a folder or device there is refused now */
+        st = icg_input_check(a.cache_in, "cache file", &err);
+    if (!st)
+        st = icg_input_check(a.ambient_file, "cache file", &err);
     if (!st && a.ambient.accuracy == 0 && (a.cache_in || a.cache_out || a.ambient_file))
         st = icg_error_set(&err, ICG_ERR_INPUT, "-aa 0 renders brute force: it uses no cache (-af, --cache-in, --cache-out)");
     if (!st && a.cache_in && a.ambient_file)
@@ -569,8 +578,7 @@ static int run(int argc, char **argv, bool prepass)
         return fail(&a, &err);
     }
     icg_scene *scene = NULL;
-    icg_scene_options scene_options = {.allow_commands = a.allow_commands};
-    st = icg_scene_load_with(&scene, a.scenes, a.scene_count, &scene_options, &err);
+    st = icg_scene_load_with(&scene, a.scenes, a.scene_count, &a.scene, &err);
     double load_s = icg_now() - t0;
     int w = 0, h = 0;
     icg_image img;

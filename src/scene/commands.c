@@ -9,6 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "base/input.h"
 #include "base/path.h"
 #include "gen/gen.h"
 #include "scene_internal.h"
@@ -160,6 +161,8 @@ static icg_status xform_files(const pipeline *p, const icg_command_stage *st, in
             return icg_error_prefix(err, "%s: ", where);
         if (access(path, R_OK) != 0) /* a missing file is reported where it was named */
             return icg_error_set(err, ICG_ERR_INPUT, "%s: xform: cannot open %s: %s", where, path, strerror(errno));
+        if ((status = icg_input_check(path, "scene file", err))) /* so is a folder or a device */
+            return icg_error_prefix(err, "%s: xform: ", where);
         if (p->depth + 1 > ICG_SCENE_MAX_DEPTH)
             return icg_error_set(err, ICG_ERR_INPUT, "%s: xform: files included more than %d deep "
                                  "(an include loop?)", where, ICG_SCENE_MAX_DEPTH);
@@ -208,7 +211,9 @@ static icg_status run_generator(const pipeline *p, const icg_command_stage *st, 
     }
     char origin[ICG_SCENE_PATH_MAX + 64];
     snprintf(origin, sizeof origin, "%s:%d: output of %s", p->file, p->line, st->words[0]);
-    status = icg_parse_buffer(p->s, text.text ? text.text : "", text.len, origin, p->dir, xf, p->depth + 1, err);
+    status = icg_scene_charge_bytes(p->s, text.len, origin, err);
+    if (!status)
+        status = icg_parse_buffer(p->s, text.text ? text.text : "", text.len, origin, p->dir, xf, p->depth + 1, err);
     icg_gen_text_free(&text);
     return status;
 }
@@ -224,7 +229,9 @@ static icg_status run_program(const pipeline *p, const icg_command_stage *st, co
         return icg_error_prefix(err, "%s:%d: ", p->file, p->line);
     char origin[ICG_SCENE_PATH_MAX + 64];
     snprintf(origin, sizeof origin, "%s:%d: output of %s", p->file, p->line, st->words[0]);
-    status = icg_parse_buffer(p->s, text, len, origin, p->dir, xf, p->depth + 1, err);
+    status = icg_scene_charge_bytes(p->s, len, origin, err);
+    if (!status)
+        status = icg_parse_buffer(p->s, text, len, origin, p->dir, xf, p->depth + 1, err);
     free(text);
     return status;
 }

@@ -143,7 +143,7 @@ icg_status icg_mesh_load(icg_scene *s, const char *path, const icg_xform *xf, in
         return icg_error_set(err, ICG_ERR_INPUT, "%s: cannot open mesh: %s", path, strerror(errno));
     char *text;
     size_t len;
-    icg_status st = icg_scene_read_file(s, path, &text, &len, err); /* for the scene hash */
+    icg_status st = icg_scene_read_file(s, path, "mesh", &text, &len, err); /* for the scene hash */
     if (st)
         return st;
     free(text);

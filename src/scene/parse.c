@@ -10,10 +10,12 @@
 #include <unistd.h>
 
 #include "base/hash.h"
+#include "base/input.h"
 #include "base/path.h"
 #include "scene_internal.h"
 
 #define MAX_WORD 4096
+#define BINARY_SAMPLE 65536 /* bytes looked at to tell a binary file from scene text */
 #define MAX_ARGS 1000000  /* a polygon of more than 333333 vertices is surely a mistake */
 
 typedef struct {
@@ -250,33 +252,43 @@ static icg_status parse_text(icg_scene *s, lexer *lx, const icg_xform *xf, int d
     }
 }
 
-icg_status icg_read_whole_file(const char *path, char **text, size_t *len, icg_error *err)
+/* A scene load reads at most max_bytes in all (--max-scene-bytes): an
+ * include bomb (12 levels each including the next 4 times) is small on disk
+ * and endless to read. Charged before the bytes are read or parsed. */
+icg_status icg_scene_charge_bytes(icg_scene *s, uint64_t bytes, const char *origin, icg_error *err)
 {
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return icg_error_set(err, ICG_ERR_INPUT, "%s: cannot open: %s", path, strerror(errno));
-    size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap);
+    if (s->max_bytes && bytes > s->max_bytes - s->bytes_read)
+        return icg_error_set(err, ICG_ERR_INPUT,
+                             "%s: the scene reads more than %llu bytes (--max-scene-bytes) counting every file and "
+                             "every time one is included; an include loop? if the scene is that big, give a "
+                             "larger --max-scene-bytes N",
+                             origin, (unsigned long long)s->max_bytes);
+    s->bytes_read += bytes;
+    return ICG_OK;
+}
+
+/* Reads a whole regular file into a NUL-terminated buffer the caller frees:
+ * no more than its size when opened (a file growing meanwhile is read as it
+ * was), which the scene's byte cap has allowed first. */
+static icg_status read_whole_file(icg_scene *s, const char *path, const char *what, char **text, size_t *len,
+                                  icg_error *err)
+{
+    FILE *fp;
+    uint64_t size;
+    icg_status st = icg_input_open(path, "rb", what, &fp, &size, err);
+    if (st)
+        return st;
+    if (size >= SIZE_MAX || (st = icg_scene_charge_bytes(s, size, path, err))) {
+        fclose(fp);
+        return st ? st : icg_error_set(err, ICG_ERR_INPUT, "%s: too large to read", path);
+    }
+    char *buf = malloc((size_t)size + 1);
     if (!buf) {
         fclose(fp);
-        return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
+        return icg_error_set(err, ICG_ERR_NOMEM, "out of memory reading %s (%llu bytes)", path,
+                             (unsigned long long)size);
     }
-    for (;;) {
-        if (n + 1 >= cap) {
-            char *b = realloc(buf, cap * 2);
-            if (!b) {
-                free(buf);
-                fclose(fp);
-                return icg_error_set(err, ICG_ERR_NOMEM, "out of memory reading %s", path);
-            }
-            buf = b;
-            cap *= 2;
-        }
-        size_t got = fread(buf + n, 1, cap - n - 1, fp);
-        n += got;
-        if (got == 0)
-            break;
-    }
+    size_t n = fread(buf, 1, (size_t)size, fp);
     int failed = ferror(fp);
     fclose(fp);
     if (failed) {
@@ -289,9 +301,10 @@ icg_status icg_read_whole_file(const char *path, char **text, size_t *len, icg_e
     return ICG_OK;
 }
 
-icg_status icg_scene_read_file(icg_scene *s, const char *path, char **text, size_t *len, icg_error *err)
+icg_status icg_scene_read_file(icg_scene *s, const char *path, const char *what, char **text, size_t *len,
+                               icg_error *err)
 {
-    icg_status st = icg_read_whole_file(path, text, len, err);
+    icg_status st = read_whole_file(s, path, what, text, len, err);
     if (!st)
         s->hash = icg_hash_bytes(s->hash, *text, *len);
     return st;
@@ -315,11 +328,11 @@ icg_status icg_scene_find_file(const char *dir, const char *name, char *out, siz
     return icg_error_set(err, ICG_ERR_INPUT, "cannot find '%s' next to the scene file or on RAYPATH", name);
 }
 
-icg_status icg_scene_hash_file(icg_scene *s, const char *path, icg_error *err)
+icg_status icg_scene_hash_file(icg_scene *s, const char *path, const char *what, icg_error *err)
 {
     char *text;
     size_t len;
-    icg_status st = icg_scene_read_file(s, path, &text, &len, err);
+    icg_status st = icg_scene_read_file(s, path, what, &text, &len, err);
     if (!st)
         free(text);
     return st;
@@ -331,8 +344,10 @@ icg_status icg_parse_buffer(icg_scene *s, const char *text, size_t len, const ch
     if (depth > ICG_SCENE_MAX_DEPTH)
         return icg_error_set(err, ICG_ERR_INPUT, "%s: files included more than %d deep (an include loop?)",
                              origin, ICG_SCENE_MAX_DEPTH);
-    if (memchr(text, '\0', len))
-        return icg_error_set(err, ICG_ERR_INPUT, "%s: not a text file (it holds NUL bytes)", origin);
+    /* refused before parsing, so no message quotes a binary file's bytes */
+    if (icg_input_is_binary((const unsigned char *)text, len < BINARY_SAMPLE ? len : BINARY_SAMPLE) ||
+        memchr(text, '\0', len))
+        return icg_error_set(err, ICG_ERR_INPUT, "%s: not a scene file (binary data)", origin);
     lexer lx = {.path = origin, .text = text, .len = len, .pos = 0, .line = 1};
     snprintf(lx.dir, sizeof lx.dir, "%s", dir ? dir : ".");
     return parse_text(s, &lx, xf, depth, err);
@@ -346,7 +361,7 @@ icg_status icg_parse_file(icg_scene *s, const char *path, const icg_xform *xf, i
                              path, ICG_SCENE_MAX_DEPTH);
     char *text;
     size_t len;
-    icg_status st = icg_scene_read_file(s, path, &text, &len, err);
+    icg_status st = icg_scene_read_file(s, path, "scene file", &text, &len, err);
     if (st)
         return st;
     char dir[ICG_SCENE_PATH_MAX];

@@ -187,7 +187,7 @@ static icg_status parse_text(icg_scene *s, icg_pattern *p, const char *type, int
             p->args[k] = wa[k], p->args[3 + k] = wr[k], p->args[6 + k] = wd[k];
     }
     for (int k = 0; k < 2 && p->files[k][0]; k++) /* the font and the text file are part of the scene */
-        if ((st = icg_scene_hash_file(s, p->files[k], err)))
+        if ((st = icg_scene_hash_file(s, p->files[k], k ? "text file" : "font file", err)))
             return st;
     icg_text_args args;
     if ((st = icg_text_args_parse(mix ? ICG_TEXT_MIX : !strcmp(type, "colortext") ? ICG_TEXT_COLOR : ICG_TEXT_BRIGHT,
@@ -234,7 +234,7 @@ static icg_status parse_constant_spectrum(icg_scene *s, icg_pattern *p, const ch
             return icg_error_set(err, ICG_ERR_INPUT, "needs exactly one string argument, its data file, got %d",
                                  nstr);
         if ((st = icg_scene_find_file(dir, strs[0], p->files[0], sizeof p->files[0], err)) ||
-            (st = icg_scene_hash_file(s, p->files[0], err)))
+            (st = icg_scene_hash_file(s, p->files[0], "data file", err)))
             return st;
     }
     icg_xform identity;
@@ -309,7 +309,7 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
         /* found now, as data files are, so its bytes join the scene's hash */
         char found[sizeof p->calfile];
         if (icg_scene_find_file(dir, strs[at], found, sizeof found, NULL) == ICG_OK && access(found, R_OK) == 0)
-            st = icg_scene_hash_file(s, found, err);
+            st = icg_scene_hash_file(s, found, "function file", err);
         if (!st)
             st = copy_word(p->calfile, sizeof p->calfile, strs[at], "a .cal file name", err);
     }
@@ -337,7 +337,7 @@ icg_status icg_pattern_parse(icg_scene *s, const char *type, const char *name, i
                                "Radiance's RGB sees", p->args[0], p->args[1]);
     }
     for (int k = 0; !st && k < 3 && p->files[k][0]; k++) /* what it reads is part of the scene */
-        st = icg_scene_hash_file(s, p->files[k], err);
+        st = icg_scene_hash_file(s, p->files[k], "data or picture file", err);
     if (!st && syn->mixture)
         st = add_mixture(s, p, operand, err);
     else if (!st)

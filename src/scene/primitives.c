@@ -532,6 +532,14 @@ icg_status icg_primitive_add(icg_scene *s, const char *modifier, const char *typ
                              const double *reals, const char *file, int line, const char *dir,
                              const icg_xform *xf, icg_error *err)
 {
+    /* what one load adds is capped (--max-primitives), so an include bomb
+     * or a runaway generator stops here rather than when memory runs out */
+    if (s->max_primitives && s->primitives >= s->max_primitives)
+        return icg_error_set(err, ICG_ERR_INPUT,
+                             "%s:%d: the scene has more than %llu primitives (--max-primitives); an include loop? "
+                             "if the scene is that big, give a larger --max-primitives N",
+                             file, line, (unsigned long long)s->max_primitives);
+    s->primitives++;
     char prefixed[2 * ICG_XFORM_NAME_MAX];
     if (xf->prefix[0] && is_one_of(type, surface_types)) { /* xform -n names surfaces, not modifiers */
         snprintf(prefixed, sizeof prefixed, "%s.%s", xf->prefix, name);

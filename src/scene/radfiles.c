@@ -194,17 +194,18 @@ static icg_status rtm_copy(icg_scene *s, const icg_rtm *m, const icg_xform *xf, 
 
 /* Before a file is read: its bytes are part of the scene (hash), and its
  * folder is where the names it holds are looked for first. */
-static icg_status open_binary(icg_scene *s, const char *path, char dir[ICG_SCENE_PATH_MAX], icg_error *err)
+static icg_status open_binary(icg_scene *s, const char *path, const char *what, char dir[ICG_SCENE_PATH_MAX],
+                              icg_error *err)
 {
     icg_path_dirname(path, dir, ICG_SCENE_PATH_MAX);
-    return icg_scene_hash_file(s, path, err);
+    return icg_scene_hash_file(s, path, what, err);
 }
 
 icg_status icg_rtm_mesh_load(icg_scene *s, const char *path, const icg_xform *xf, int material, icg_error *err)
 {
     icg_rtm m;
     char dir[ICG_SCENE_PATH_MAX];
-    icg_status st = open_binary(s, path, dir, err);
+    icg_status st = open_binary(s, path, "mesh", dir, err);
     if (st || (st = icg_rtm_read(path, &m, err)))
         return st;
     private_names pn = {0};
@@ -275,7 +276,7 @@ icg_status icg_instance_load(icg_scene *s, const char *path, const icg_xform *xf
         return icg_error_set(err, ICG_ERR_INPUT, "%s: instances nested more than %d deep", path, ICG_SCENE_MAX_DEPTH);
     icg_octree_scene o;
     char dir[ICG_SCENE_PATH_MAX];
-    icg_status st = open_binary(s, path, dir, err);
+    icg_status st = open_binary(s, path, "octree", dir, err);
     if (st || (st = icg_octree_read(path, &o, err)))
         return st;
     icg_xform local = *xf;

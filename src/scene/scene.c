@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "base/hash.h"
+#include "base/number.h"
 #include "scene_internal.h"
 
 /* Grows an array to hold at least `need` elements of `size` bytes. */
@@ -152,6 +153,18 @@ icg_status icg_scene_add_distant(icg_scene *s, const icg_distant *d, icg_error *
     return ICG_OK;
 }
 
+icg_status icg_scene_cap_option(const char *name, const char *value, icg_scene_options *o, icg_error *err)
+{
+    long v;
+    if (!icg_parse_long(value, 1, 1L << 62, &v))
+        return icg_error_set(err, ICG_ERR_INPUT, "%s: '%s' is not a whole number from 1 to 2^62", name, value);
+    if (!strcmp(name, "--max-scene-bytes"))
+        o->max_bytes = (uint64_t)v;
+    else
+        o->max_primitives = (uint64_t)v;
+    return ICG_OK;
+}
+
 icg_status icg_scene_load(icg_scene **out, const char *const *files, int file_count,
                           icg_error *err)
 {
@@ -170,6 +183,8 @@ icg_status icg_scene_load_with(icg_scene **out, const char *const *files, int fi
         return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
     s->hash = ICG_HASH_INIT;
     s->allow_commands = options->allow_commands;
+    s->max_bytes = options->max_bytes ? options->max_bytes : ICG_SCENE_MAX_BYTES;
+    s->max_primitives = options->max_primitives ? options->max_primitives : ICG_SCENE_MAX_PRIMITIVES;
     s->triangle_geom = s->quadric_geom = RTC_INVALID_GEOMETRY_ID;
     icg_xform identity;
     icg_xform_identity(&identity);

@@ -207,7 +207,19 @@ typedef struct icg_scene icg_scene;
 typedef struct {
     bool allow_commands; /* run inline commands that are not built in, as programs without a shell
                             (--allow-commands); off: they are refused, naming them */
+    uint64_t max_bytes;  /* bytes one load may read in all, every file counted each time it is read
+                            (--max-scene-bytes); 0: ICG_SCENE_MAX_BYTES */
+    uint64_t max_primitives; /* primitives one load may add (--max-primitives); 0: ICG_SCENE_MAX_PRIMITIVES */
 } icg_scene_options;
+
+/* The default caps: far above real scenes (the temple, 10^6 triangles, reads
+ * 40 MB), far below what would exhaust a node's memory or time. */
+#define ICG_SCENE_MAX_BYTES ((uint64_t)4 << 30)
+#define ICG_SCENE_MAX_PRIMITIVES ((uint64_t)100000000)
+
+/* Reads `--max-scene-bytes N` or `--max-primitives N` (a whole number from
+ * 1 to 2^62) into o: what the commands that load scenes share. */
+icg_status icg_scene_cap_option(const char *name, const char *value, icg_scene_options *o, icg_error *err);
 
 /* Reads every file in order (as oconv does: one name space for all files),
  * builds the BVH and the light list. Errors are "file:line: message".

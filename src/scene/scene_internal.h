@@ -95,6 +95,8 @@ struct icg_scene {
 
     float lo[3], hi[3];
     uint64_t hash;
+    uint64_t bytes_read, max_bytes;   /* what the load has read, and its cap (0: none) */
+    uint64_t primitives, max_primitives; /* primitives added, and their cap (0: none) */
     bool allow_commands;        /* run inline commands that are not built in (--allow-commands) */
     int name_spaces;            /* private name spaces made so far (meshes' and instances' materials) */
     int instance_depth;         /* instances being read inside one another */
@@ -154,8 +156,9 @@ icg_status icg_mesh_load(icg_scene *s, const char *path, const icg_xform *xf, in
 
 #define ICG_SCENE_MAX_DEPTH 32   /* nesting of !xform includes */
 
-/* Reads a whole file into a NUL-terminated buffer the caller frees. */
-icg_status icg_read_whole_file(const char *path, char **text, size_t *len, icg_error *err);
+/* Counts bytes a scene load reads (a file, a generator's or a program's
+ * output) against its cap, --max-scene-bytes; `origin` names them. */
+icg_status icg_scene_charge_bytes(icg_scene *s, uint64_t bytes, const char *origin, icg_error *err);
 
 /* A file a scene names (data, picture, font, .cal, mesh, octree): next to
  * the scene file (dir), else in each folder of RAYPATH, as Radiance looks. */
@@ -164,10 +167,13 @@ icg_status icg_scene_find_file(const char *dir, const char *name, char *out, siz
 /* Adds a file's bytes to the scene hash: every file a render depends on
  * (data, pictures, fonts, .cal files, meshes, octrees) is in it, so a cache
  * file made before one of them changed is refused. */
-icg_status icg_scene_hash_file(icg_scene *s, const char *path, icg_error *err);
+icg_status icg_scene_hash_file(icg_scene *s, const char *path, const char *what, icg_error *err);
 
-/* Reads a whole file and adds its bytes to the scene hash. */
-icg_status icg_scene_read_file(icg_scene *s, const char *path, char **text, size_t *len, icg_error *err);
+/* Reads a whole file and adds its bytes to the scene hash, refusing what is
+ * not a regular file (`what` names what it should be: "scene file") and
+ * what would pass the scene's byte cap. */
+icg_status icg_scene_read_file(icg_scene *s, const char *path, const char *what, char **text, size_t *len,
+                               icg_error *err);
 
 /* Whether a Radiance type is a surface (polygon, sphere, ..., mesh, instance,
  * source) rather than a modifier. */
