@@ -23,7 +23,7 @@ opt_arity() {
             -lr | --max-reflections | --spp | --samples | --camera-ds | \
             -ds | --source-subdivision | -dj | --source-jitter | -dt | --source-threshold | \
             -dc | --source-certainty | --coarse-shadows | -pj | --pixel-jitter | \
-            --seed | -n | --threads | --aov | --exposure) echo 1 ;;
+            --seed | -n | --threads | --aov | --exposure | --max-scene-bytes | --max-primitives) echo 1 ;;
         -vp | --view-point | -vd | --view-dir | -vu | --view-up | -av | --ambient-value) echo 3 ;;
         -vf | --view-file | --frame | -o | --output | --png | --stats | --cache-in | --cache-out | \
             -af | --ambient-file | --preview) echo -2 ;;
