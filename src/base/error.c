@@ -3,11 +3,34 @@
 #include <stdio.h>
 #include <string.h>
 
+/* Messages quote what the user gave (words of a scene, file names), which
+ * may hold any byte: control bytes and bytes that are not UTF-8 become '?',
+ * so a message never drives the terminal or prints a binary file's bytes. */
+static void make_printable(char *m)
+{
+    unsigned char *b = (unsigned char *)m;
+    for (size_t i = 0; b[i]; i++) {
+        if (b[i] < 0x20 || b[i] == 0x7f) {
+            b[i] = '?';
+        } else if (b[i] >= 0x80) {
+            size_t len = b[i] >= 0xf0 && b[i] <= 0xf4 ? 4 : b[i] >= 0xe0 && b[i] < 0xf0 ? 3 : b[i] >= 0xc2 && b[i] < 0xe0 ? 2 : 0;
+            size_t k = 1;
+            while (len && k < len && (b[i + k] & 0xc0) == 0x80)
+                k++;
+            if (len && k == len)
+                i += len - 1;
+            else
+                b[i] = '?';
+        }
+    }
+}
+
 icg_status icg_error_vset(icg_error *err, icg_status status, const char *fmt, va_list ap)
 {
     if (err) {
         err->status = status;
         vsnprintf(err->message, sizeof err->message, fmt, ap);
+        make_printable(err->message);
     }
     return status;
 }
@@ -37,6 +60,7 @@ icg_status icg_error_prefix(icg_error *err, const char *fmt, ...)
         n = sizeof err->message - 1;
     memcpy(err->message, prefix, n);
     snprintf(err->message + n, sizeof err->message - n, "%.*s", (int)(sizeof err->message - n - 1), old);
+    make_printable(err->message);
     return err->status;
 }
 

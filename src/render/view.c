@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/input.h"
 #include "base/number.h"
 #include "render.h"
 
@@ -161,18 +162,37 @@ static icg_status apply_line(icg_view *v, char **words, int n, int kind, const c
     return ICG_OK;
 }
 
+/* A binary file given as a view file is said to be one, not reported as a
+ * line too long; a picture (#?) is let through: its header holds its view,
+ * and its pixels, after the header, are never read. */
+static icg_status refuse_binary(FILE *fp, const char *path, icg_error *err)
+{
+    unsigned char head[4096];
+    size_t n = fread(head, 1, sizeof head, fp);
+    rewind(fp);
+    if (n >= 2 && head[0] == '#' && head[1] == '?')
+        return ICG_OK;
+    if (icg_input_is_binary(head, n))
+        return icg_error_set(err, ICG_ERR_INPUT, "%s: not a view file (binary data)", path);
+    return ICG_OK;
+}
+
 /* One pass over a view file. With all == NULL, line `frame`'s options (or
  * with ICG_VIEW_ALL_LINES every line's, in order) go onto *v; with all,
  * every view goes onto a default view of its own in a growing *all array. */
 static icg_status scan_views(const char *path, int frame, icg_view *v, icg_view **all, int *frame_count,
                              icg_error *err)
 {
-    FILE *fp = fopen(path, "r");
-    if (!fp)
-        return icg_error_set(err, ICG_ERR_INPUT, "%s: cannot open view file: %s", path, strerror(errno));
+    FILE *fp;
+    icg_status st = icg_input_open(path, "r", "view file", &fp, NULL, err);
+    if (st)
+        return st;
+    if ((st = refuse_binary(fp, path, err))) {
+        fclose(fp);
+        return st;
+    }
     char line[8192];
     int index = 0, lineno = 0, found = 0, room = 0, header = 0;
-    icg_status st = ICG_OK;
     while (!st && fgets(line, sizeof line, fp)) {
         lineno++;
         if (lineno == 1 && !strncmp(line, "#?", 2))
