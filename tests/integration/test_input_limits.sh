@@ -23,7 +23,7 @@ trap 'rm -rf "$tmp"' EXIT
 fail=0
 
 memory_kb=2000000 # 2 GB of address space: plenty for these small renders
-if (ulimit -v "$memory_kb" && "$ICGRID" --help >/dev/null 2>&1); then
+if (ulimit -v "$memory_kb" && "$ICGRID" --help >/dev/null 2>&1) 2>/dev/null; then
     limit_memory=1
 else
     limit_memory=0
