@@ -261,14 +261,15 @@ static icg_status parse_text(icg_scene *s, lexer *lx, const icg_xform *xf, int d
 
 /* A scene load reads at most max_bytes in all (--max-scene-bytes): an
  * include bomb (12 levels each including the next 4 times) is small on disk
- * and endless to read. Charged before the bytes are read or parsed. */
+ * and endless to read. Charged before the bytes are read or parsed, each
+ * file at least ICG_SCENE_READ_MIN. */
 icg_status icg_scene_charge_bytes(icg_scene *s, uint64_t bytes, const char *origin, icg_error *err)
 {
     if (s->max_bytes && bytes > s->max_bytes - s->bytes_read)
         return icg_error_set(err, ICG_ERR_INPUT,
-                             "%s: the scene reads more than %llu bytes (--max-scene-bytes) counting every file and "
-                             "every time one is included; an include loop? if the scene is that big, give a "
-                             "larger --max-scene-bytes N",
+                             "%s: the scene reads more than %llu bytes (--max-scene-bytes) counting every file, "
+                             "at least 4 KiB, every time one is included; an include loop? if the scene is that "
+                             "big, give a larger --max-scene-bytes N",
                              origin, (unsigned long long)s->max_bytes);
     s->bytes_read += bytes;
     return ICG_OK;
@@ -285,7 +286,11 @@ static icg_status read_whole_file(icg_scene *s, const char *path, const char *wh
     icg_status st = icg_input_open(path, "rb", what, &fp, &size, err);
     if (st)
         return st;
-    if (size >= SIZE_MAX || (st = icg_scene_charge_bytes(s, size, path, err))) {
+    /* every read costs at least ICG_SCENE_READ_MIN (opening a file is not
+     * free), so a bomb of tiny files meets the byte cap too: 4^12 reads are
+     * 64 GiB, while a real scene's thousands of includes cost megabytes */
+    if (size >= SIZE_MAX || (st = icg_scene_charge_bytes(s, size > ICG_SCENE_READ_MIN ? size : ICG_SCENE_READ_MIN,
+                                                         path, err))) {
         fclose(fp);
         return st ? st : icg_error_set(err, ICG_ERR_INPUT, "%s: too large to read", path);
     }

@@ -158,6 +158,7 @@ icg_status icg_instance_load(icg_scene *s, const char *path, const icg_xform *xf
 icg_status icg_mesh_load(icg_scene *s, const char *path, const icg_xform *xf, int material,
                          icg_error *err);
 
+#define ICG_SCENE_READ_MIN 4096 /* bytes a file read costs at least against --max-scene-bytes */
 #define ICG_SCENE_MAX_DEPTH 32   /* nesting of !xform includes */
 
 /* Counts bytes a scene load reads (a file, a generator's or a program's

@@ -7,8 +7,9 @@
 #  - a folder as a scene, !xform target, -vf, -af, --cache-in, cache, merge,
 #    diff, bfm, keyframes or path input: "is a folder, not a ...";
 #  - an include bomb (12 levels, each including the next 4 times) stops at
-#    the primitive or byte cap, naming the option that raises it, and a
-#    smaller bomb renders once the cap is raised;
+#    the primitive or byte cap, the default ones too (each read costs at
+#    least 4 KiB), naming the option that raises it, and a smaller bomb
+#    renders once the cap is raised;
 #  - a binary file as a scene or view file: "binary data", and stderr stays
 #    short and printable (its bytes are never echoed).
 # Every run is bounded by `timeout` and, where the build allows it (not
@@ -98,7 +99,8 @@ printf '!xform %s\n' "$tmp/folder" >"$tmp/xfolder.rad"
 expect "a folder as an !xform target" 2 "folder: is a folder, not a scene file" 5 "${render[@]}" "$tmp/xfolder.rad"
 expect "a folder as -vf" 2 "folder: is a folder, not a view file" 5 \
     "$ICGRID" render -vf "$tmp/folder" -x 8 -y 8 -q -o "$tmp/x.exr" "$tmp/ok.rad"
-expect "a folder as -af" 2 "folder: is a folder, not a cache file" 5 "${render[@]}" -ab 1 -af "$tmp/folder" "$tmp/ok.rad"
+# -af is read and written: the output check (atomicfile) speaks first
+expect "a folder as -af" 2 "folder: is a folder" 5 "${render[@]}" -ab 1 -af "$tmp/folder" "$tmp/ok.rad"
 expect "a folder as --cache-in" 2 "folder: is a folder, not a cache file" 5 \
     "${render[@]}" -ab 1 --cache-in "$tmp/folder" "$tmp/ok.rad"
 expect "a folder to cache info" 2 "folder: is a folder, not a cache file" 5 "$ICGRID" cache info "$tmp/folder"
@@ -147,6 +149,10 @@ expect "a 12-level include bomb at --max-primitives 100000" 2 \
     "more than 100000 primitives (--max-primitives" 10 "${render[@]}" --max-primitives 100000 "$tmp/big/top.rad"
 expect "a 12-level include bomb at --max-scene-bytes 1000000" 2 \
     "more than 1000000 bytes (--max-scene-bytes" 10 "${render[@]}" --max-scene-bytes 1000000 "$tmp/big/top.rad"
+# at the default caps too: every read costs at least 4 KiB, so its 5.6
+# million reads meet the 4 GiB cap after a million (about 5 s, 60 MB)
+expect "a 12-level include bomb at the default caps" 2 "more than 4294967296 bytes (--max-scene-bytes" 60 \
+    "${render[@]}" "$tmp/big/top.rad"
 expect "prepass takes the caps too" 2 "more than 100000 primitives (--max-primitives" 10 \
     "$ICGRID" prepass "${view[@]}" -ab 1 --max-primitives 100000 --cache-out "$tmp/s.icc" "$tmp/big/top.rad"
 expect "path --check takes the caps too" 2 "more than 100000 primitives (--max-primitives" 10 \
@@ -157,7 +163,7 @@ expect "a small bomb over a low primitive cap" 2 "more than 1000 primitives (--m
 expect "the small bomb with the cap raised" 0 "" 10 "${render[@]}" --max-primitives 2000 "$tmp/small/top.rad"
 expect "a small bomb over a low byte cap" 2 "more than 10000 bytes (--max-scene-bytes" 10 \
     "${render[@]}" --max-scene-bytes 10000 "$tmp/small/top.rad"
-expect "the small bomb with the byte cap raised" 0 "" 10 "${render[@]}" --max-scene-bytes 100000 "$tmp/small/top.rad"
+expect "the small bomb with the byte cap raised" 0 "" 10 "${render[@]}" --max-scene-bytes 10000000 "$tmp/small/top.rad"
 expect "the small bomb with the default caps" 0 "" 10 "${render[@]}" "$tmp/small/top.rad"
 expect "a cap that is no number" 2 "--max-primitives: 'lots' is not" 5 "${render[@]}" --max-primitives lots "$tmp/ok.rad"
 
