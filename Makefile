@@ -32,7 +32,7 @@ SCENEGEN = $(BUILD)/scenegen
 BENCH_SRC = $(wildcard bench/*.c)
 BENCH_BIN = $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 
-.PHONY: all deps test unit integration asan tsan bench install clean help demo cornell scenes radiance-suite
+.PHONY: all deps test unit integration asan tsan bench install clean help demo cornell scenes radiance-suite stress
 
 all: deps $(BIN)
 
@@ -42,6 +42,7 @@ help:
 	@echo "make asan       build with AddressSanitizer+UBSan and run the tests"
 	@echo "make tsan       the concurrent cache test under ThreadSanitizer"
 	@echo "make bench      benchmarks (prints figures)"
+	@echo "make stress     1000 frames through the pipeline while pass-2 jobs are killed at random"
 	@echo "make cornell    render scenes/cornell to out/cornell.exr and out/cornell.png"
 	@echo "make demo       two-pass pipeline on the corridor walk-through (240 frames) into out/demo/"
 	@echo "make radiance-suite  Radiance's own render tests, icgrid against rpict, into out/radiance-suite.md"
@@ -107,6 +108,11 @@ tsan: deps
 
 bench: deps $(BIN) $(BENCH_BIN) $(TOOL_BIN)
 	@ICGRID=$(abspath $(BIN)) BUILD=$(BUILD) bench/run.sh
+
+# A 1000-frame two-pass walk through the local backend while pass-2 jobs are
+# killed at random; every frame must come out (docs/RELIABILITY.md).
+stress: deps $(BIN)
+	@ICGRID=$(abspath $(BIN)) tests/stress/kill_pass2.sh 1000 25
 
 cornell: all
 	@mkdir -p out
