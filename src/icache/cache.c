@@ -46,15 +46,43 @@ bool icg_ambient_options_differ(const icg_ambient_options *a, const icg_ambient_
     return false;
 }
 
+bool icg_ambient_options_valid(const icg_ambient_options *o, char *why, size_t size)
+{
+#define RANGE(field, flag, lo, hi)                                                                  \
+    if (o->field < (lo) || o->field > (hi)) {                                                       \
+        snprintf(why, size, "%s %ld is not in %ld..%ld", flag, (long)o->field, (long)(lo), (long)(hi)); \
+        return false;                                                                               \
+    }
+    RANGE(bounces, "-ab", 1, ICG_AMBIENT_MAX_BOUNCES)
+    /* written as a negated test so that NaN fails it */
+    if (!(o->accuracy > 0 && o->accuracy < 1)) {
+        snprintf(why, size, "-aa %g is not in (0, 1)", (double)o->accuracy);
+        return false;
+    }
+    RANGE(resolution, "-ar", 0, ICG_AMBIENT_MAX_RESOLUTION)
+    RANGE(divisions, "-ad", 1, ICG_AMBIENT_MAX_DIVISIONS)
+    RANGE(supersamples, "-as", 0, ICG_AMBIENT_MAX_SUPERSAMPLES)
+    RANGE(max_reflections, "-lr", 1, ICG_AMBIENT_MAX_REFLECTIONS)
+#undef RANGE
+    const float *v = o->ambient_value;
+    for (int k = 0; k < 3; k++) {
+        if (!(isfinite(v[k]) && v[k] >= 0)) {
+            snprintf(why, size, "-av %g %g %g is not finite and non-negative", (double)v[0], (double)v[1],
+                     (double)v[2]);
+            return false;
+        }
+    }
+    return true;
+}
+
 icg_status icg_cache_create(icg_cache **out, const icg_ambient_options *opt, const float lo[3],
                             const float hi[3], uint64_t scene_hash, icg_error *err)
 {
     *out = NULL;
-    if (!(opt->accuracy > 0 && opt->accuracy < 1))
-        return icg_error_set(err, ICG_ERR_INPUT, "-aa %g: the irradiance cache needs an accuracy in (0, 1)",
-                             (double)opt->accuracy);
-    if (opt->divisions < 1)
-        return icg_error_set(err, ICG_ERR_INPUT, "-ad %d: the cache needs at least one division", opt->divisions);
+    /* the ranges its files are held to: a cache never holds what it could not write */
+    char why[256];
+    if (!icg_ambient_options_valid(opt, why, sizeof why))
+        return icg_error_set(err, ICG_ERR_INPUT, "irradiance cache: %s", why);
     icg_cache *c = calloc(1, sizeof *c);
     if (!c)
         return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");

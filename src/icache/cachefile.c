@@ -190,24 +190,15 @@ static uint32_t crc_update(uint32_t crc, const unsigned char *p, size_t n)
 
 static bool finite3(const float v[3]) { return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]); }
 
-/* Impossible options or bounds in a header; names the field in why. */
+/* Options or bounds in a header that icgrid never writes; names the field
+ * and its range in why. The options are held to the ranges `icgrid render`
+ * accepts: beyond them a value is damage or a crafted file, and the readers
+ * size arrays and loops by some of them (cache info prints one line a
+ * level, a cache makes one octree a level). */
 static bool header_values_bad(const icg_cache_header *h, char *why, size_t size)
 {
-    const icg_ambient_options *o = &h->options;
-    if (o->bounces < 0)
-        return snprintf(why, size, "-ab %" PRId32 " is negative", o->bounces), true;
-    if (!isfinite(o->accuracy) || o->accuracy < 0)
-        return snprintf(why, size, "-aa %g is not a finite non-negative number", (double)o->accuracy), true;
-    if (o->resolution < 0)
-        return snprintf(why, size, "-ar %" PRId32 " is negative", o->resolution), true;
-    if (o->divisions < 0)
-        return snprintf(why, size, "-ad %" PRId32 " is negative", o->divisions), true;
-    if (o->supersamples < 0)
-        return snprintf(why, size, "-as %" PRId32 " is negative", o->supersamples), true;
-    if (!finite3(o->ambient_value))
-        return snprintf(why, size, "-av %g %g %g is not finite", (double)o->ambient_value[0],
-                        (double)o->ambient_value[1], (double)o->ambient_value[2]),
-               true;
+    if (!icg_ambient_options_valid(&h->options, why, size))
+        return true;
     if (!finite3(h->lo) || !finite3(h->hi) || h->lo[0] > h->hi[0] || h->lo[1] > h->hi[1] || h->lo[2] > h->hi[2])
         return snprintf(why, size, "bounding box (%g %g %g) to (%g %g %g) is not a finite box", (double)h->lo[0],
                         (double)h->lo[1], (double)h->lo[2], (double)h->hi[0], (double)h->hi[1], (double)h->hi[2]),

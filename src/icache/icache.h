@@ -36,6 +36,18 @@ typedef struct {
     int32_t max_reflections;  /* -lr: specular events along a path */
 } icg_ambient_options;
 
+/* The ranges `icgrid render` accepts for the options a cache keeps (its
+ * option parsing uses these), and so the ranges a cache file's header is
+ * held to: a header beyond them was not written by icgrid, and values such
+ * as -ab 2147483647 would make a reader allocate or loop without bound.
+ * A cache needs -ab of at least 1 and -aa in (0, 1); -lr is kept as the
+ * count of reflections (render's -lr 0 or -N is stored as 100 or N). */
+#define ICG_AMBIENT_MAX_BOUNCES 100
+#define ICG_AMBIENT_MAX_RESOLUTION (1 << 24)
+#define ICG_AMBIENT_MAX_DIVISIONS (1 << 20)
+#define ICG_AMBIENT_MAX_SUPERSAMPLES (1 << 20)
+#define ICG_AMBIENT_MAX_REFLECTIONS 1000
+
 /* Radiance's defaults: -ab 0 -aa 0.1 -ar 256 -ad 1024 -as 512 -av 0 0 0 -lr 8. */
 void icg_ambient_options_default(icg_ambient_options *opt);
 
@@ -43,6 +55,11 @@ void icg_ambient_options_default(icg_ambient_options *opt);
  * returns false when they are all equal. */
 bool icg_ambient_options_differ(const icg_ambient_options *a, const icg_ambient_options *b,
                                 const char *name_a, const char *name_b, char *why, size_t size);
+
+/* Whether options are within the ranges above (and -av finite, not
+ * negative): false with the first field outside, its value and its range
+ * in `why` ("-ab 2147483647 is not in 1..100"). */
+bool icg_ambient_options_valid(const icg_ambient_options *opt, char *why, size_t size);
 
 /* The accuracy of a bounce level: -aa at level 0, (1 + level) x -aa deeper,
  * at most 0.5 (or -aa itself when that is larger). */

@@ -175,7 +175,8 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
             return bad_value(err, n, v, "a pixel aspect >= 0");
         a->pixel_aspect = dv;
     } else if (!strcmp(n, "-ab")) {
-        if (!icg_parse_long(v, 0, 100, &iv))
+        /* the limits are icache's: a cache file is held to the same ones */
+        if (!icg_parse_long(v, 0, ICG_AMBIENT_MAX_BOUNCES, &iv))
             return bad_value(err, n, v, "a bounce count from 0 to 100");
         a->render.ambient_bounces = (int)iv;
     } else if (!strcmp(n, "-aa")) {
@@ -183,15 +184,15 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
             return bad_value(err, n, v, "an accuracy in [0, 1) (0 = brute force)");
         a->ambient.accuracy = (float)dv;
     } else if (!strcmp(n, "-ar")) {
-        if (!icg_parse_long(v, 0, 1 << 24, &iv))
+        if (!icg_parse_long(v, 0, ICG_AMBIENT_MAX_RESOLUTION, &iv))
             return bad_value(err, n, v, "a resolution from 0 to 2^24");
         a->ambient.resolution = (int)iv;
     } else if (!strcmp(n, "-ad")) {
-        if (!icg_parse_long(v, 1, 1 << 20, &iv))
+        if (!icg_parse_long(v, 1, ICG_AMBIENT_MAX_DIVISIONS, &iv))
             return bad_value(err, n, v, "a division count from 1 to 2^20");
         a->ambient.divisions = (int)iv;
     } else if (!strcmp(n, "-as")) {
-        if (!icg_parse_long(v, 0, 1 << 20, &iv))
+        if (!icg_parse_long(v, 0, ICG_AMBIENT_MAX_SUPERSAMPLES, &iv))
             return bad_value(err, n, v, "a super-sample count from 0 to 2^20");
         a->ambient.supersamples = (int)iv;
     } else if (!strcmp(n, "-af")) {
@@ -211,7 +212,7 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
             return bad_value(err, n, v, "a weight in [0, 1)");
         a->render.min_weight = (float)dv;
     } else if (!strcmp(n, "-lr")) {
-        if (!icg_parse_long(v, -1000, 1000, &iv))
+        if (!icg_parse_long(v, -ICG_AMBIENT_MAX_REFLECTIONS, ICG_AMBIENT_MAX_REFLECTIONS, &iv))
             return bad_value(err, n, v, "a reflection count from -1000 to 1000");
         a->render.max_reflections = iv == 0 ? 100 : (int)labs(iv);
     } else if (!strcmp(n, "-st")) {

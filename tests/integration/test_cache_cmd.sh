@@ -123,6 +123,39 @@ refused "a future version" "$tmp/version.icc" "format version 7, this icgrid rea
 refused "a scene file" scenes/cornell/cornell.rad "not an icgrid cache file (bad magic)"
 refused "a missing file" "$tmp/missing.icc" "cannot open"
 
+# a header value beyond what icgrid render accepts, under a correct CRC-32:
+# refused by name and range, quickly (issue 14, defect 7: -ab 2147483647 made
+# `cache info` print 2^31 level lines)
+# set_i32 FILE OFFSET VALUE: writes a little-endian i32 and recomputes the CRC-32
+set_i32() {
+    python3 - "$@" <<'PY'
+import struct, sys, zlib
+path, offset, value = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+b = bytearray(open(path, "rb").read())
+b[offset:offset + 4] = struct.pack("<i", value)
+b[-4:] = struct.pack("<I", zlib.crc32(bytes(b[:-4])))
+open(path, "wb").write(bytes(b))
+PY
+}
+cp "$icc" "$tmp/huge_ab.icc"
+set_i32 "$tmp/huge_ab.icc" 40 2147483647
+for sub in verify info dump; do
+    status=0
+    # a bound on the time: before the fix info ran for minutes
+    timeout 10 "$ICGRID" cache "$sub" "$tmp/huge_ab.icc" >"$tmp/stdout" 2>"$tmp/stderr" || status=$?
+    if [[ $status -ne 2 ]]; then
+        problem "$sub: -ab 2147483647: exit status $status (124: still running after 10 s), expected 2"
+        continue
+    fi
+    echo "ok   $sub: -ab 2147483647 refused"
+    expect_in "$sub: -ab 2147483647" "$tmp/stderr" \
+        "icgrid cache: $tmp/huge_ab.icc: impossible header: -ab 2147483647 is not in 1..100"
+    [[ ! -s $tmp/stdout ]] || problem "$sub: -ab 2147483647: printed $(wc -l <"$tmp/stdout") lines"
+done
+cp "$icc" "$tmp/huge_ad.icc"
+set_i32 "$tmp/huge_ad.icc" 52 2000000000
+refused "-ad 2000000000" "$tmp/huge_ad.icc" "impossible header: -ad 2000000000 is not in 1..1048576"
+
 # verify of several files: the good ones are reported ok, the status is 2
 if run "verify of a good and a bad file" 2 cache verify "$icc" "$tmp/flipped.icc"; then
     expect_in "verify of a good and a bad file" "$tmp/stdout" "$icc: ok, $records records"
