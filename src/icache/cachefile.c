@@ -13,7 +13,7 @@
 #include <zlib.h>
 
 #include "base/atomicfile.h"
-#include "icache.h"
+#include "icache_internal.h"
 
 #define ICC_MAGIC "ICGCACHE"
 #define ICC_MAGIC_SIZE 8
@@ -495,9 +495,6 @@ icg_status icg_cache_read(icg_cache *cache, const char *path, bool as_base, icg_
 
 /* ---- writing ---- */
 
-/* Where the writer takes its records from: a cache's chunks or an array. */
-typedef const icg_record *(*record_source)(const void *source, size_t index);
-
 static const icg_record *cache_record(const void *cache, size_t index) { return icg_cache_record(cache, index); }
 
 static const icg_record *array_record(const void *records, size_t index)
@@ -507,8 +504,8 @@ static const icg_record *array_record(const void *records, size_t index)
 
 /* The one writer: header, `count` records from `source`, CRC-32, to a
  * temporary file renamed into place. */
-static icg_status write_file(const char *path, const icg_cache_header *header, size_t count, record_source get,
-                             const void *source, icg_error *err)
+icg_status icg_cachefile_write(const char *path, const icg_cache_header *header, size_t count,
+                               icg_record_source get, const void *source, icg_error *err)
 {
     icg_cache_header h = *header;
     h.version = ICC_VERSION;
@@ -568,7 +565,7 @@ write_failed:;
 icg_status icg_cache_file_save(const char *path, const icg_cache_header *header, const icg_record *records,
                                size_t count, icg_error *err)
 {
-    return write_file(path, header, count, array_record, records, err);
+    return icg_cachefile_write(path, header, count, array_record, records, err);
 }
 
 icg_status icg_cache_write(const icg_cache *cache, const char *path, icg_error *err)
@@ -578,5 +575,5 @@ icg_status icg_cache_write(const icg_cache *cache, const char *path, icg_error *
     h.scene_hash = icg_cache_scene_hash(cache);
     h.options = *icg_cache_options(cache);
     icg_cache_bounds(cache, h.lo, h.hi);
-    return write_file(path, &h, icg_cache_count(cache), cache_record, cache, err);
+    return icg_cachefile_write(path, &h, icg_cache_count(cache), cache_record, cache, err);
 }

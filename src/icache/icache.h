@@ -189,6 +189,31 @@ icg_status icg_cache_write(const icg_cache *cache, const char *path, icg_error *
 icg_status icg_cache_file_save(const char *path, const icg_cache_header *header, const icg_record *records,
                                size_t count, icg_error *err);
 
+/* What a write-back (below) found and did. */
+typedef struct {
+    uint64_t on_disk;    /* records in the file when it was locked (0: no file) */
+    uint64_t appended;   /* records added to them */
+    uint64_t duplicates; /* new records left out: bit for bit in the file already */
+} icg_cache_append_stats;
+
+/* -af's write-back, safe with other processes writing the same file (as
+ * Radiance's ambsync): under an exclusive lock on `path`.lock, re-reads
+ * `path` as it is now (others may have added records since this process
+ * read it), appends records[first_new, count) to its records — those at
+ * [0, first_new) were read from the file at the start and are not added
+ * again, unless the file is gone, when all are written — leaving out new
+ * ones already in the file bit for bit, writes the result to a temporary
+ * file renamed onto `path`, and unlocks. A file now made for another scene
+ * or with other options than `header`, or damaged, is refused and left as
+ * it is. `stats` may be NULL. */
+icg_status icg_cache_file_append(const char *path, const icg_cache_header *header, const icg_record *records,
+                                 size_t count, size_t first_new, icg_cache_append_stats *stats, icg_error *err);
+
+/* The same for a cache whose first icg_cache_base_count records were read
+ * from `path` at the start. */
+icg_status icg_cache_write_back(const icg_cache *cache, const char *path, icg_cache_append_stats *stats,
+                                icg_error *err);
+
 /* `icgrid cache info|dump|verify FILE`: returns the exit status. */
 int icg_cache_command(int argc, char **argv);
 

@@ -102,4 +102,11 @@ icg_status icg_hemisphere_record(int divisions, int supersamples, int level, con
  * leaving it out took 4.7 s to 3.3 s and the error from 0.053 to 0.051.) */
 void icg_record_clamp_radius(icg_record *rec, float r_min, float r_max);
 
+/* The one .icc writer (cachefile.c), for the files of this module: a header
+ * (its scene hash, options and bounds), `count` records from get(source, i),
+ * the CRC-32, to a temporary file renamed to `path`. */
+typedef const icg_record *(*icg_record_source)(const void *source, size_t index);
+icg_status icg_cachefile_write(const char *path, const icg_cache_header *header, size_t count,
+                               icg_record_source get, const void *source, icg_error *err);
+
 #endif

@@ -1,6 +1,7 @@
 /* render_cmd.c: `icgrid render`, the single-frame job, and `icgrid prepass`,
  * the pass-1 job: options (Radiance's names, with long aliases), scene
  * loading, output files and statistics. */
+#include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -47,7 +48,7 @@ static const option_info options[] = {
     {"-ar", "--ambient-resolution", 1, "N", "ambient resolution: minimum record radius = scene size / N (Radiance -ar, default 256; 0 = none)", 0},
     {"-ad", "--ambient-divisions", 1, "N", "hemisphere samples of a new cache record (Radiance -ad, default 1024)", 0},
     {"-as", "--ambient-supersamples", 1, "N", "extra samples in a record's divisions of highest variance (Radiance -as, default 512)", 0},
-    {"-af", "--ambient-file", 1, "FILE.icc", "cache file read at the start and written back with the new records (Radiance -af)", ONLY_RENDER},
+    {"-af", "--ambient-file", 1, "FILE.icc", "cache file read at the start; its new records appended at the end, under a lock, to what other renders wrote meanwhile (Radiance -af)", ONLY_RENDER},
     {"--cache-in", NULL, 1, "FILE.icc", "read-only base cache; new records stay in memory (pass 2 of the pipeline)", 0},
     {"--cache-out", NULL, 1, "FILE.icc", "write the cache (base and new records) at the end", 0},
     {"-av", "--ambient-value", 3, "R G B", "radiance added where the bounces run out (Radiance -av, default 0)", 0},
@@ -450,11 +451,32 @@ static icg_status open_cache(render_args *a, const icg_scene *scene, icg_cache *
     icg_status st = icg_cache_create(cache, &a->ambient, lo, hi, icg_scene_hash(scene), err);
     if (!st && a->cache_in)
         st = icg_cache_read(*cache, a->cache_in, true, err);
+    /* -af's records count as the base: the write-back appends only the
+     * records made after them (icg_cache_write_back) */
     if (!st && a->ambient_file && access(a->ambient_file, F_OK) == 0)
-        st = icg_cache_read(*cache, a->ambient_file, false, err);
+        st = icg_cache_read(*cache, a->ambient_file, true, err);
     if (st) {
         icg_cache_free(*cache);
         *cache = NULL;
+    }
+    return st;
+}
+
+/* -af at the end: other renders may share the file, so its records as they
+ * are now and this render's new ones, under a lock (docs/CACHE.md). */
+static icg_status write_back(const render_args *a, const icg_cache *cache, icg_error *err)
+{
+    icg_cache_append_stats s;
+    icg_status st = icg_cache_write_back(cache, a->ambient_file, &s, err);
+    if (!st && !a->render.quiet) {
+        size_t base = icg_cache_base_count(cache);
+        fprintf(stderr, "icgrid render: %s: %" PRIu64 " new records appended to %" PRIu64, a->ambient_file,
+                s.appended, s.on_disk);
+        if (s.on_disk > base)
+            fprintf(stderr, " (%" PRIu64 " added by others since this render read %zu)", s.on_disk - base, base);
+        if (s.duplicates)
+            fprintf(stderr, ", %" PRIu64 " already there", s.duplicates);
+        fprintf(stderr, "\n");
     }
     return st;
 }
@@ -597,7 +619,7 @@ static int run(int argc, char **argv, bool prepass)
     if (!st && cache && a.cache_out)
         st = icg_cache_write(cache, a.cache_out, &err);
     if (!st && cache && a.ambient_file)
-        st = icg_cache_write(cache, a.ambient_file, &err);
+        st = write_back(&a, cache, &err);
     if (!st && a.stats)
         st = write_stats(&a, scene, cache, w, h, load_s, icg_now() - t0, &rs, &err);
     icg_image_free(&img);
