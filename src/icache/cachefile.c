@@ -14,7 +14,7 @@
 
 #include "base/input.h"
 #include "base/atomicfile.h"
-#include "icache.h"
+#include "icache_internal.h"
 
 #define ICC_MAGIC "ICGCACHE"
 #define ICC_MAGIC_SIZE 8
@@ -191,24 +191,15 @@ static uint32_t crc_update(uint32_t crc, const unsigned char *p, size_t n)
 
 static bool finite3(const float v[3]) { return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]); }
 
-/* Impossible options or bounds in a header; names the field in why. */
+/* Options or bounds in a header that icgrid never writes; names the field
+ * and its range in why. The options are held to the ranges `icgrid render`
+ * accepts: beyond them a value is damage or a crafted file, and the readers
+ * size arrays and loops by some of them (cache info prints one line a
+ * level, a cache makes one octree a level). */
 static bool header_values_bad(const icg_cache_header *h, char *why, size_t size)
 {
-    const icg_ambient_options *o = &h->options;
-    if (o->bounces < 0)
-        return snprintf(why, size, "-ab %" PRId32 " is negative", o->bounces), true;
-    if (!isfinite(o->accuracy) || o->accuracy < 0)
-        return snprintf(why, size, "-aa %g is not a finite non-negative number", (double)o->accuracy), true;
-    if (o->resolution < 0)
-        return snprintf(why, size, "-ar %" PRId32 " is negative", o->resolution), true;
-    if (o->divisions < 0)
-        return snprintf(why, size, "-ad %" PRId32 " is negative", o->divisions), true;
-    if (o->supersamples < 0)
-        return snprintf(why, size, "-as %" PRId32 " is negative", o->supersamples), true;
-    if (!finite3(o->ambient_value))
-        return snprintf(why, size, "-av %g %g %g is not finite", (double)o->ambient_value[0],
-                        (double)o->ambient_value[1], (double)o->ambient_value[2]),
-               true;
+    if (!icg_ambient_options_valid(&h->options, why, size))
+        return true;
     if (!finite3(h->lo) || !finite3(h->hi) || h->lo[0] > h->hi[0] || h->lo[1] > h->hi[1] || h->lo[2] > h->hi[2])
         return snprintf(why, size, "bounding box (%g %g %g) to (%g %g %g) is not a finite box", (double)h->lo[0],
                         (double)h->lo[1], (double)h->lo[2], (double)h->hi[0], (double)h->hi[1], (double)h->hi[2]),
@@ -496,9 +487,6 @@ icg_status icg_cache_read(icg_cache *cache, const char *path, bool as_base, icg_
 
 /* ---- writing ---- */
 
-/* Where the writer takes its records from: a cache's chunks or an array. */
-typedef const icg_record *(*record_source)(const void *source, size_t index);
-
 static const icg_record *cache_record(const void *cache, size_t index) { return icg_cache_record(cache, index); }
 
 static const icg_record *array_record(const void *records, size_t index)
@@ -508,8 +496,8 @@ static const icg_record *array_record(const void *records, size_t index)
 
 /* The one writer: header, `count` records from `source`, CRC-32, into an
  * open output, which the caller commits or aborts. */
-static icg_status write_records(icg_atomic_file *af, const icg_cache_header *header, size_t count, record_source get,
-                                const void *source, icg_error *err)
+static icg_status write_records(icg_atomic_file *af, const icg_cache_header *header, size_t count,
+                                icg_record_source get, const void *source, icg_error *err)
 {
     const char *path = af->path;
     icg_cache_header h = *header;
@@ -560,8 +548,8 @@ write_failed:;
 }
 
 /* write_records to a file of its own, renamed into place. */
-static icg_status write_file(const char *path, const icg_cache_header *header, size_t count, record_source get,
-                             const void *source, icg_error *err)
+icg_status icg_cachefile_write(const char *path, const icg_cache_header *header, size_t count,
+                               icg_record_source get, const void *source, icg_error *err)
 {
     icg_atomic_file af;
     icg_status st = icg_atomic_open(&af, path, err);
@@ -598,12 +586,12 @@ icg_status icg_cache_write_to(const icg_cache *cache, icg_atomic_file *af, icg_e
 icg_status icg_cache_file_save(const char *path, const icg_cache_header *header, const icg_record *records,
                                size_t count, icg_error *err)
 {
-    return write_file(path, header, count, array_record, records, err);
+    return icg_cachefile_write(path, header, count, array_record, records, err);
 }
 
 icg_status icg_cache_write(const icg_cache *cache, const char *path, icg_error *err)
 {
     icg_cache_header h;
     cache_header(cache, &h);
-    return write_file(path, &h, icg_cache_count(cache), cache_record, cache, err);
+    return icg_cachefile_write(path, &h, icg_cache_count(cache), cache_record, cache, err);
 }

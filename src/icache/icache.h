@@ -37,6 +37,18 @@ typedef struct {
     int32_t max_reflections;  /* -lr: specular events along a path */
 } icg_ambient_options;
 
+/* The ranges `icgrid render` accepts for the options a cache keeps (its
+ * option parsing uses these), and so the ranges a cache file's header is
+ * held to: a header beyond them was not written by icgrid, and values such
+ * as -ab 2147483647 would make a reader allocate or loop without bound.
+ * A cache needs -ab of at least 1 and -aa in (0, 1); -lr is kept as the
+ * count of reflections (render's -lr 0 or -N is stored as 100 or N). */
+#define ICG_AMBIENT_MAX_BOUNCES 100
+#define ICG_AMBIENT_MAX_RESOLUTION (1 << 24)
+#define ICG_AMBIENT_MAX_DIVISIONS (1 << 20)
+#define ICG_AMBIENT_MAX_SUPERSAMPLES (1 << 20)
+#define ICG_AMBIENT_MAX_REFLECTIONS 1000
+
 /* Radiance's defaults: -ab 0 -aa 0.1 -ar 256 -ad 1024 -as 512 -av 0 0 0 -lr 8. */
 void icg_ambient_options_default(icg_ambient_options *opt);
 
@@ -44,6 +56,11 @@ void icg_ambient_options_default(icg_ambient_options *opt);
  * returns false when they are all equal. */
 bool icg_ambient_options_differ(const icg_ambient_options *a, const icg_ambient_options *b,
                                 const char *name_a, const char *name_b, char *why, size_t size);
+
+/* Whether options are within the ranges above (and -av finite, not
+ * negative): false with the first field outside, its value and its range
+ * in `why` ("-ab 2147483647 is not in 1..100"). */
+bool icg_ambient_options_valid(const icg_ambient_options *opt, char *why, size_t size);
 
 /* The accuracy of a bounce level: -aa at level 0, (1 + level) x -aa deeper,
  * at most 0.5 (or -aa itself when that is larger). */
@@ -177,6 +194,31 @@ icg_status icg_cache_file_save(const char *path, const icg_cache_header *header,
                                size_t count, icg_error *err);
 icg_status icg_cache_file_save_to(icg_atomic_file *af, const icg_cache_header *header, const icg_record *records,
                                   size_t count, icg_error *err);
+
+/* What a write-back (below) found and did. */
+typedef struct {
+    uint64_t on_disk;    /* records in the file when it was locked (0: no file) */
+    uint64_t appended;   /* records added to them */
+    uint64_t duplicates; /* new records left out: bit for bit in the file already */
+} icg_cache_append_stats;
+
+/* -af's write-back, safe with other processes writing the same file (as
+ * Radiance's ambsync): under an exclusive lock on `path`.lock, re-reads
+ * `path` as it is now (others may have added records since this process
+ * read it), appends records[first_new, count) to its records — those at
+ * [0, first_new) were read from the file at the start and are not added
+ * again, unless the file is gone, when all are written — leaving out new
+ * ones already in the file bit for bit, writes the result to a temporary
+ * file renamed onto `path`, and unlocks. A file now made for another scene
+ * or with other options than `header`, or damaged, is refused and left as
+ * it is. `stats` may be NULL. */
+icg_status icg_cache_file_append(const char *path, const icg_cache_header *header, const icg_record *records,
+                                 size_t count, size_t first_new, icg_cache_append_stats *stats, icg_error *err);
+
+/* The same for a cache whose first icg_cache_base_count records were read
+ * from `path` at the start. */
+icg_status icg_cache_write_back(const icg_cache *cache, const char *path, icg_cache_append_stats *stats,
+                                icg_error *err);
 
 /* `icgrid cache info|dump|verify FILE`: returns the exit status. */
 int icg_cache_command(int argc, char **argv);

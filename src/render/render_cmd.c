@@ -1,6 +1,7 @@
 /* render_cmd.c: `icgrid render`, the single-frame job, and `icgrid prepass`,
  * the pass-1 job: options (Radiance's names, with long aliases), scene
  * loading, output files and statistics. */
+#include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -48,7 +49,7 @@ static const option_info options[] = {
     {"-ar", "--ambient-resolution", 1, "N", "ambient resolution: minimum record radius = scene size / N (Radiance -ar, default 256; 0 = none)", 0},
     {"-ad", "--ambient-divisions", 1, "N", "hemisphere samples of a new cache record (Radiance -ad, default 1024)", 0},
     {"-as", "--ambient-supersamples", 1, "N", "extra samples in a record's divisions of highest variance (Radiance -as, default 512)", 0},
-    {"-af", "--ambient-file", 1, "FILE.icc", "cache file read at the start and written back with the new records (Radiance -af)", ONLY_RENDER},
+    {"-af", "--ambient-file", 1, "FILE.icc", "cache file read at the start; its new records appended at the end, under a lock, to what other renders wrote meanwhile (Radiance -af)", ONLY_RENDER},
     {"--cache-in", NULL, 1, "FILE.icc", "read-only base cache; new records stay in memory (pass 2 of the pipeline)", 0},
     {"--cache-out", NULL, 1, "FILE.icc", "write the cache (base and new records) at the end", 0},
     {"-av", "--ambient-value", 3, "R G B", "radiance added where the bounces run out (Radiance -av, default 0)", 0},
@@ -178,7 +179,8 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
             return bad_value(err, n, v, "a pixel aspect >= 0");
         a->pixel_aspect = dv;
     } else if (!strcmp(n, "-ab")) {
-        if (!icg_parse_long(v, 0, 100, &iv))
+        /* the limits are icache's: a cache file is held to the same ones */
+        if (!icg_parse_long(v, 0, ICG_AMBIENT_MAX_BOUNCES, &iv))
             return bad_value(err, n, v, "a bounce count from 0 to 100");
         a->render.ambient_bounces = (int)iv;
     } else if (!strcmp(n, "-aa")) {
@@ -186,15 +188,15 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
             return bad_value(err, n, v, "an accuracy in [0, 1) (0 = brute force)");
         a->ambient.accuracy = (float)dv;
     } else if (!strcmp(n, "-ar")) {
-        if (!icg_parse_long(v, 0, 1 << 24, &iv))
+        if (!icg_parse_long(v, 0, ICG_AMBIENT_MAX_RESOLUTION, &iv))
             return bad_value(err, n, v, "a resolution from 0 to 2^24");
         a->ambient.resolution = (int)iv;
     } else if (!strcmp(n, "-ad")) {
-        if (!icg_parse_long(v, 1, 1 << 20, &iv))
+        if (!icg_parse_long(v, 1, ICG_AMBIENT_MAX_DIVISIONS, &iv))
             return bad_value(err, n, v, "a division count from 1 to 2^20");
         a->ambient.divisions = (int)iv;
     } else if (!strcmp(n, "-as")) {
-        if (!icg_parse_long(v, 0, 1 << 20, &iv))
+        if (!icg_parse_long(v, 0, ICG_AMBIENT_MAX_SUPERSAMPLES, &iv))
             return bad_value(err, n, v, "a super-sample count from 0 to 2^20");
         a->ambient.supersamples = (int)iv;
     } else if (!strcmp(n, "-af")) {
@@ -214,7 +216,7 @@ static icg_status apply_option(render_args *a, const option_info *o, char **argv
             return bad_value(err, n, v, "a weight in [0, 1)");
         a->render.min_weight = (float)dv;
     } else if (!strcmp(n, "-lr")) {
-        if (!icg_parse_long(v, -1000, 1000, &iv))
+        if (!icg_parse_long(v, -ICG_AMBIENT_MAX_REFLECTIONS, ICG_AMBIENT_MAX_REFLECTIONS, &iv))
             return bad_value(err, n, v, "a reflection count from -1000 to 1000");
         a->render.max_reflections = iv == 0 ? 100 : (int)labs(iv);
     } else if (!strcmp(n, "-st")) {
@@ -448,11 +450,32 @@ static icg_status open_cache(render_args *a, const icg_scene *scene, icg_cache *
     icg_status st = icg_cache_create(cache, &a->ambient, lo, hi, icg_scene_hash(scene), err);
     if (!st && a->cache_in)
         st = icg_cache_read(*cache, a->cache_in, true, err);
+    /* -af's records count as the base: the write-back appends only the
+     * records made after them (icg_cache_write_back) */
     if (!st && a->ambient_file && access(a->ambient_file, F_OK) == 0)
-        st = icg_cache_read(*cache, a->ambient_file, false, err);
+        st = icg_cache_read(*cache, a->ambient_file, true, err);
     if (st) {
         icg_cache_free(*cache);
         *cache = NULL;
+    }
+    return st;
+}
+
+/* -af at the end: other renders may share the file, so its records as they
+ * are now and this render's new ones, under a lock (docs/CACHE.md). */
+static icg_status write_back(const render_args *a, const icg_cache *cache, icg_error *err)
+{
+    icg_cache_append_stats s;
+    icg_status st = icg_cache_write_back(cache, a->ambient_file, &s, err);
+    if (!st && !a->render.quiet) {
+        size_t base = icg_cache_base_count(cache);
+        fprintf(stderr, "icgrid render: %s: %" PRIu64 " new records appended to %" PRIu64, a->ambient_file,
+                s.appended, s.on_disk);
+        if (s.on_disk > base)
+            fprintf(stderr, " (%" PRIu64 " added by others since this render read %zu)", s.on_disk - base, base);
+        if (s.duplicates)
+            fprintf(stderr, ", %" PRIu64 " already there", s.duplicates);
+        fprintf(stderr, "\n");
     }
     return st;
 }
@@ -543,10 +566,13 @@ static icg_status write_outputs(const render_args *a, const icg_scene *scene, co
         st = icg_image_write_png_to(img, a->exposure, af, err);
     if (!st && cache && a->cache_out && !(st = icg_atomic_group_open(&g, a->cache_out, &af, err)))
         st = icg_cache_write_to(cache, af, err);
-    if (!st && cache && a->ambient_file && !(st = icg_atomic_group_open(&g, a->ambient_file, &af, err)))
-        st = icg_cache_write_to(cache, af, err);
     if (!st && a->stats && !(st = icg_atomic_group_open(&g, a->stats, &af, err)))
         write_stats(a, scene, cache, w, h, load_s, icg_now() - t0, rs, af->fp);
+    /* -af is shared with other renders: its new records are merged into it
+     * under its lock (write_back), between writing the group's temporaries
+     * and renaming them, so a failed write-back leaves no output either */
+    if (!st && cache && a->ambient_file)
+        st = write_back(a, cache, err);
     if (st) {
         icg_atomic_group_abort(&g);
         return st;
