@@ -44,4 +44,22 @@ static inline void path_in_dir(char *path, size_t size, const char *name)
     assert_true(n > 0 && (size_t)n < size);
 }
 
+/* The whole of a file the test made, NUL-terminated, for the test to free. */
+static inline unsigned char *scratch_slurp(const char *path, size_t *size)
+{
+    FILE *fp = fopen(path, "rb");
+    assert_non_null(fp);
+    fseek(fp, 0, SEEK_END);
+    long n = ftell(fp);
+    fseek(fp, 0, SEEK_SET);
+    assert_true(n >= 0);
+    unsigned char *buf = malloc((size_t)n + 1);
+    assert_non_null(buf);
+    assert_int_equal(fread(buf, 1, (size_t)n, fp), (size_t)n);
+    fclose(fp);
+    buf[n] = 0;
+    *size = (size_t)n;
+    return buf;
+}
+
 #endif

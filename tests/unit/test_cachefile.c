@@ -121,21 +121,6 @@ static void write_good_file(char *path, size_t size, const char *name, uint32_t 
 
 /* ---- plain-stdio surgery on files ---- */
 
-static unsigned char *slurp(const char *path, size_t *size)
-{
-    FILE *fp = fopen(path, "rb");
-    assert_non_null(fp);
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    unsigned char *buf = malloc((size_t)n + 1);
-    assert_non_null(buf);
-    assert_int_equal(fread(buf, 1, (size_t)n, fp), (size_t)n);
-    fclose(fp);
-    *size = (size_t)n;
-    return buf;
-}
-
 static void spill(const char *path, const unsigned char *buf, size_t size)
 {
     FILE *fp = fopen(path, "wb");
@@ -215,7 +200,7 @@ static void round_trip_keeps_every_record_bit_for_bit_in_index_order(void **stat
     path_in_dir(again, sizeof again, "round2.icc");
     assert_int_equal(icg_cache_write(b, again, &err), ICG_OK);
     size_t n1, n2;
-    unsigned char *f1 = slurp(path, &n1), *f2 = slurp(again, &n2);
+    unsigned char *f1 = scratch_slurp(path, &n1), *f2 = scratch_slurp(again, &n2);
     assert_int_equal(n1, n2);
     assert_memory_equal(f1, f2, n1);
     free(f1);
@@ -298,7 +283,7 @@ static void bytes_sit_at_the_documented_little_endian_offsets(void **state)
     char path[512];
     write_good_file(path, sizeof path, "layout.icc", 2);
     size_t n;
-    unsigned char *b = slurp(path, &n);
+    unsigned char *b = scratch_slurp(path, &n);
     assert_int_equal(n, HEADER_SIZE + 2 * RECORD_SIZE + 4);
     assert_memory_equal(b, "ICGCACHE", 8);
     assert_int_equal(le32(b + 8), 1);          /* version */
@@ -350,7 +335,7 @@ static void a_file_without_the_magic_is_not_a_cache_file(void **state)
     char path[512];
     write_good_file(path, sizeof path, "magic.icc", 3);
     size_t n;
-    unsigned char *b = slurp(path, &n);
+    unsigned char *b = scratch_slurp(path, &n);
     memcpy(b, "P3\n1 1 2", 8);
     spill(path, b, n);
     expect_refused(path, "not an icgrid cache file");
@@ -365,7 +350,7 @@ static void a_future_version_is_refused_naming_both_versions(void **state)
     char path[512];
     write_good_file(path, sizeof path, "version.icc", 3);
     size_t n;
-    unsigned char *b = slurp(path, &n);
+    unsigned char *b = scratch_slurp(path, &n);
     set_le32(b + 8, 7);
     fix_crc(b, n);
     spill(path, b, n);
@@ -379,7 +364,7 @@ static void a_wrong_header_or_record_size_is_refused(void **state)
     char path[512];
     write_good_file(path, sizeof path, "sizes.icc", 3);
     size_t n;
-    unsigned char *b = slurp(path, &n);
+    unsigned char *b = scratch_slurp(path, &n);
     set_le32(b + 12, 104);
     fix_crc(b, n);
     spill(path, b, n);
@@ -398,7 +383,7 @@ static void a_truncated_file_is_refused_with_records_expected_and_bytes_found(vo
     char path[512];
     write_good_file(path, sizeof path, "short.icc", 3);
     size_t n;
-    unsigned char *b = slurp(path, &n);
+    unsigned char *b = scratch_slurp(path, &n);
     spill(path, b, n - RECORD_SIZE); /* lost the last record */
     char want[128];
     snprintf(want, sizeof want, "truncated: the header says 3 records (%zu bytes), the file has %zu bytes", n,
@@ -415,7 +400,7 @@ static void a_huge_count_is_refused_before_anything_is_allocated(void **state)
     char path[512];
     write_good_file(path, sizeof path, "huge.icc", 3);
     size_t n;
-    unsigned char *b = slurp(path, &n);
+    unsigned char *b = scratch_slurp(path, &n);
     set_le32(b + 24, 0xffffffffu); /* 2^64 - 1 records: more than any file could hold */
     set_le32(b + 28, 0xffffffffu);
     fix_crc(b, n);
@@ -446,7 +431,7 @@ static void a_flipped_byte_anywhere_is_caught_by_the_crc(void **state)
     char path[512];
     write_good_file(path, sizeof path, "flip.icc", 3);
     size_t n;
-    unsigned char *b = slurp(path, &n);
+    unsigned char *b = scratch_slurp(path, &n);
     /* in the scene hash, in a record, in the trailer */
     size_t where[] = {33, HEADER_SIZE + RECORD_SIZE + 5, n - 2};
     for (size_t i = 0; i < sizeof where / sizeof where[0]; i++) {
@@ -465,7 +450,7 @@ static void a_nan_or_negative_radius_is_refused_even_with_a_good_crc(void **stat
     char path[512];
     write_good_file(path, sizeof path, "values.icc", 3);
     size_t n;
-    unsigned char *b = slurp(path, &n);
+    unsigned char *b = scratch_slurp(path, &n);
     unsigned char *radius = b + HEADER_SIZE + 2 * RECORD_SIZE + 36;
     set_f32(radius, -0.5f);
     fix_crc(b, n);
@@ -484,7 +469,7 @@ static void an_impossible_header_value_is_refused_even_with_a_good_crc(void **st
     char path[512];
     write_good_file(path, sizeof path, "badheader.icc", 3);
     size_t n;
-    unsigned char *b = slurp(path, &n);
+    unsigned char *b = scratch_slurp(path, &n);
     set_f32(b + 44, NAN); /* -aa */
     spill(path, b, n);
     expect_refused(path, "corrupt: CRC-32"); /* damage reads as damage */
@@ -505,7 +490,7 @@ static void other_impossible_record_values_are_refused(void **state)
     char path[512];
     write_good_file(path, sizeof path, "values2.icc", 3);
     size_t n;
-    unsigned char *good = slurp(path, &n);
+    unsigned char *good = scratch_slurp(path, &n);
     struct { size_t offset; float value; const char *reason; } cases[] = {
         {0, INFINITY, "record 0: position"},
         {12, 2.0f, "record 0: normal"},
@@ -601,7 +586,7 @@ static void saving_an_array_writes_the_same_bytes_as_writing_the_cache(void **st
     path_in_dir(from_array, sizeof from_array, "saved_array.icc");
     assert_int_equal(icg_cache_file_save(from_array, &h, recs, 5000, &err), ICG_OK);
     size_t n1, n2;
-    unsigned char *f1 = slurp(from_cache, &n1), *f2 = slurp(from_array, &n2);
+    unsigned char *f1 = scratch_slurp(from_cache, &n1), *f2 = scratch_slurp(from_array, &n2);
     assert_int_equal(n1, n2);
     assert_memory_equal(f1, f2, n1);
     free(f1);

@@ -164,32 +164,17 @@ static void a_missing_file_gets_every_record(void **state)
     assert_int_equal(ids[0], 10);
 }
 
-static unsigned char *slurp(const char *path, size_t *size)
-{
-    FILE *fp = fopen(path, "rb");
-    assert_non_null(fp);
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    unsigned char *b = malloc((size_t)n + 1);
-    assert_non_null(b);
-    assert_int_equal(fread(b, 1, (size_t)n, fp), (size_t)n);
-    fclose(fp);
-    *size = (size_t)n;
-    return b;
-}
-
 /* The append is refused with `reason` and the file stays byte for byte. */
 static void expect_refused_unchanged(const char *path, const icg_cache_header *h, const char *reason)
 {
     size_t n0, n1;
-    unsigned char *before = slurp(path, &n0);
+    unsigned char *before = scratch_slurp(path, &n0);
     icg_record r[2] = {rec(50), rec(51)};
     icg_error err;
     assert_int_equal(icg_cache_file_append(path, h, r, 2, 0, NULL, &err), ICG_ERR_INPUT);
     if (!strstr(err.message, path) || !strstr(err.message, reason) || !strstr(err.message, "not written back"))
         fail_msg("expected '%s' and '%s' in '%s'", path, reason, err.message);
-    unsigned char *after = slurp(path, &n1);
+    unsigned char *after = scratch_slurp(path, &n1);
     assert_int_equal(n0, n1);
     assert_memory_equal(before, after, n0);
     free(before);
@@ -211,7 +196,7 @@ static void a_file_now_of_another_scene_options_or_damaged_is_left_alone(void **
     expect_refused_unchanged(path, &h, "now made with other ambient options (-ad 512 here, 1024 in the file)");
     /* a damaged file: one byte of a record changed */
     size_t n;
-    unsigned char *b = slurp(path, &n);
+    unsigned char *b = scratch_slurp(path, &n);
     b[100 + 5] ^= 0x40;
     FILE *fp = fopen(path, "wb");
     assert_non_null(fp);

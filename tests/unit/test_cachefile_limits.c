@@ -69,27 +69,12 @@ static void write_good(char *path, size_t size, const char *name)
         fail_msg("%s", err.message);
 }
 
-static unsigned char *slurp(const char *path, size_t *size)
-{
-    FILE *fp = fopen(path, "rb");
-    assert_non_null(fp);
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    unsigned char *buf = malloc((size_t)n);
-    assert_non_null(buf);
-    assert_int_equal(fread(buf, 1, (size_t)n, fp), (size_t)n);
-    fclose(fp);
-    *size = (size_t)n;
-    return buf;
-}
-
 /* Writes a 4-byte field (an i32 or f32's bits) little-endian and recomputes
  * the CRC-32 trailer as cachefile.c does, so only the field is wrong. */
 static void patch(const char *path, size_t offset, const void *value4)
 {
     size_t n;
-    unsigned char *b = slurp(path, &n);
+    unsigned char *b = scratch_slurp(path, &n);
     uint32_t u;
     memcpy(&u, value4, 4);
     for (int k = 0; k < 4; k++)

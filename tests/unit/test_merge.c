@@ -209,21 +209,6 @@ static void save(const char *path, const icg_cache_header *h, const icg_record *
         fail_msg("%s", err.message);
 }
 
-static unsigned char *slurp(const char *path, size_t *size)
-{
-    FILE *fp = fopen(path, "rb");
-    assert_non_null(fp);
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    unsigned char *buf = malloc((size_t)n + 1);
-    assert_non_null(buf);
-    assert_int_equal(fread(buf, 1, (size_t)n, fp), (size_t)n);
-    fclose(fp);
-    *size = (size_t)n;
-    return buf;
-}
-
 static void spill(const char *path, const unsigned char *buf, size_t size)
 {
     FILE *fp = fopen(path, "wb");
@@ -291,7 +276,7 @@ static void the_merged_file_is_the_same_for_every_order_of_three_shards(void **s
         assert_true(st.pruned > 45); /* the copies at least, and overlaps */
         assert_true(st.records_out > 600);
         size_t size;
-        unsigned char *got = slurp(out, &size);
+        unsigned char *got = scratch_slurp(out, &size);
         assert_int_equal(size, 104 + 68 * st.records_out);
         if (!want) {
             want = got;
@@ -336,7 +321,7 @@ static void identical_records_go_by_shard_content_not_argument_order(void **stat
     assert_int_equal(icg_merge_files(ba, second, 2, true, &s2, &err), ICG_OK);
     assert_int_equal(s1.records_out, s2.records_out);
     size_t n1, n2;
-    unsigned char *f1 = slurp(ab, &n1), *f2 = slurp(ba, &n2);
+    unsigned char *f1 = scratch_slurp(ab, &n1), *f2 = scratch_slurp(ba, &n2);
     assert_int_equal(n1, n2);
     assert_memory_equal(f1, f2, n1);
     free(f1);
@@ -361,7 +346,7 @@ static void a_shard_given_twice_adds_nothing(void **state)
     assert_int_equal(s2.records_out, s1.records_out);
     assert_int_equal(s2.pruned, s1.pruned + 400);
     size_t n1, n2;
-    unsigned char *f1 = slurp(once, &n1), *f2 = slurp(twice, &n2);
+    unsigned char *f1 = scratch_slurp(once, &n1), *f2 = scratch_slurp(twice, &n2);
     assert_int_equal(n1, n2);
     assert_memory_equal(f1, f2, n1);
     free(f1);
@@ -460,7 +445,7 @@ static void a_corrupt_truncated_or_future_shard_is_refused(void **state)
     path_in_dir(bad, sizeof bad, "damage_bad.icc");
     write_shard(good, 0);
     size_t n;
-    unsigned char *b = slurp(good, &n);
+    unsigned char *b = scratch_slurp(good, &n);
 
     b[100 + 68 * 7 + 3] ^= 0x40; /* a flipped bit in record 7 */
     spill(bad, b, n);
