@@ -207,3 +207,10 @@ icg_status icg_gen_finite(const char *prog, const double *v, int n, icg_error *e
                                  "%s: the arguments are too large: a coordinate or value overflows to %g", prog, v[k]);
     return ICG_OK;
 }
+
+icg_status icg_gen_usage(const char *synopsis, const char *msg, const char *word, icg_error *err)
+{
+    int prog = (int)strcspn(synopsis, " ");
+    return icg_error_set(err, ICG_ERR_INPUT, "%.*s: %s%s%s%s (usage: %s)", prog, synopsis, msg, word ? " '" : "",
+                         word ? word : "", word ? "'" : "", synopsis);
+}

@@ -20,6 +20,10 @@ icg_status icg_gen_print_command(icg_gen_text *out, int argc, const char *const 
 
 /* A finite real number from the whole word; `what` names it in the message
  * ("genbox: xsize must be a number, got 'x'"). */
+/* A generator's usage error: "PROG: MSG 'WORD' (usage: SYNOPSIS)", PROG the
+ * synopsis's first word; word may be NULL. Returns ICG_ERR_INPUT. */
+icg_status icg_gen_usage(const char *synopsis, const char *msg, const char *word, icg_error *err);
+
 icg_status icg_gen_real(const char *prog, const char *what, const char *word, double *v, icg_error *err);
 
 /* A whole number in [lo, hi] from the whole word. */

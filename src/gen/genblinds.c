@@ -24,11 +24,11 @@ static void flat(double w, double d, double a, facet *f)
     memcpy(f->p, p, sizeof p);
 }
 
+static const char synopsis[] = "genblinds mat name depth width height nslats angle [-r|+r rcurv]";
+
 static icg_status usage(const char *msg, icg_error *err)
 {
-    return icg_error_set(err, ICG_ERR_INPUT,
-                         "genblinds: %s (usage: genblinds mat name depth width height nslats angle [-r|+r rcurv])",
-                         msg);
+    return icg_gen_usage(synopsis, msg, NULL, err);
 }
 
 icg_status icg_gen_genblinds(int argc, const char *const *argv, const char *dir, icg_gen_text *out,

@@ -93,12 +93,11 @@ static icg_status rounded(const icg_gen_box *b, icg_gen_text *out, icg_error *er
 /* Largest -n: 2^7 segments give 8 x 4^7 corner triangles already (about 30 MB of text). */
 #define MAX_SEGMENTS 128
 
+static const char synopsis[] = "genbox material name xsize ysize zsize [-i] [-b bevel | -r round [-n nsegs] [-s]]";
+
 static icg_status usage(const char *msg, const char *word, icg_error *err)
 {
-    return icg_error_set(err, ICG_ERR_INPUT,
-                         "genbox: %s%s%s%s (usage: genbox material name xsize ysize zsize [-i] "
-                         "[-b bevel | -r round [-n nsegs] [-s]])",
-                         msg, word ? " '" : "", word ? word : "", word ? "'" : "");
+    return icg_gen_usage(synopsis, msg, word, err);
 }
 
 icg_status icg_gen_genbox(int argc, const char *const *argv, const char *dir, icg_gen_text *out, icg_error *err)

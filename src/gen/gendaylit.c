@@ -62,13 +62,13 @@ static double sun_hours(const icg_gen_daylit *d, int sign)
     return 12 + sign * (ICG_GEN_PI / 2 - atan2(W, sqrt(1 - W * W))) * 180 / (ICG_GEN_PI * 15);
 }
 
+static const char synopsis[] = "gendaylit month day hour [-y year] | -ang altitude azimuth, then "
+    "-P epsilon delta | -W direct diffuse | -L direct diffuse | -G direct diffuse | -E global, and [-O 0|1|2] [-s] "
+    "[-g refl] [-a lat] [-o lon] [-m mer] ...";
+
 static icg_status usage(const char *msg, icg_error *err)
 {
-    return icg_error_set(err, ICG_ERR_INPUT,
-                         "gendaylit: %s (usage: gendaylit month day hour [-y year] | -ang altitude azimuth, then "
-                         "-P epsilon delta | -W direct diffuse | -L direct diffuse | -G direct diffuse | -E global, "
-                         "and [-O 0|1|2] [-s] [-g refl] [-a lat] [-o lon] [-m mer] ...)",
-                         msg);
+    return icg_gen_usage(synopsis, msg, NULL, err);
 }
 
 static icg_status parse(icg_gen_daylit *d, int argc, const char *const *argv, icg_error *err)

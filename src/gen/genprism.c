@@ -243,12 +243,11 @@ static icg_status ends(const prism *p, bool round, icg_gen_text *out, icg_error 
     return st;
 }
 
+static const char synopsis[] = "genprism material name { N x1 y1 .. xN yN | vfile } [-l lvect] [-r radius] [-c] [-e]";
+
 static icg_status usage(const char *msg, const char *word, icg_error *err)
 {
-    return icg_error_set(err, ICG_ERR_INPUT,
-                         "genprism: %s%s%s%s (usage: genprism material name { N x1 y1 .. xN yN | vfile } "
-                         "[-l lvect] [-r radius] [-c] [-e])",
-                         msg, word ? " '" : "", word ? word : "", word ? "'" : "");
+    return icg_gen_usage(synopsis, msg, word, err);
 }
 
 static icg_status build(prism *p, int argc, const char *const *argv, const char *dir, icg_gen_text *out,

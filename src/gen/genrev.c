@@ -17,11 +17,11 @@
 
 enum { OUT = 1, IN = 2, UP = 4, DOWN = 8 };
 
+static const char synopsis[] = "genrev material name z(t) r(t) nseg [-e expr] [-f file] [-s]";
+
 static icg_status usage(const char *msg, const char *word, icg_error *err)
 {
-    return icg_error_set(err, ICG_ERR_INPUT,
-                         PROG ": %s%s%s%s (usage: genrev material name z(t) r(t) nseg [-e expr] [-f file] [-s])",
-                         msg, word ? " '" : "", word ? word : "", word ? "'" : "");
+    return icg_gen_usage(synopsis, msg, word, err);
 }
 
 /* The unit normal of the profile from (z0, r0) to (z1, r1), in (z, r);

@@ -48,12 +48,11 @@ typedef struct {
     int solar_unit;
 } sky;
 
+static const char synopsis[] = "gensky month day hour [options], or gensky -ang altitude azimuth [options]";
+
 static icg_status usage(const char *msg, icg_error *err)
 {
-    return icg_error_set(err, ICG_ERR_INPUT,
-                         "gensky: %s (usage: gensky month day hour [options], or gensky -ang altitude azimuth "
-                         "[options])",
-                         msg);
+    return icg_gen_usage(synopsis, msg, NULL, err);
 }
 
 /* Reads the hour as Radiance's gensky does: H, H.h, H:MM, a leading '+' for

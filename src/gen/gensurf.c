@@ -26,12 +26,11 @@
 #define MAX_CELLS 250000L /* m x n: at most 500,000 triangles (about 250 MB of text with -s) */
 #define TINY 1e-6         /* Radiance's FTINY */
 
+static const char synopsis[] = "gensurf material name x(s,t) y(s,t) z(s,t) m n [-e expr] [-f file] [-s] [-i]";
+
 static icg_status usage(const char *msg, const char *word, icg_error *err)
 {
-    return icg_error_set(err, ICG_ERR_INPUT,
-                         PROG ": %s%s%s%s (usage: gensurf material name x(s,t) y(s,t) z(s,t) m n "
-                         "[-e expr] [-f file] [-s] [-i])",
-                         msg, word ? " '" : "", word ? word : "", word ? "'" : "");
+    return icg_gen_usage(synopsis, msg, word, err);
 }
 
 typedef struct {

@@ -13,12 +13,11 @@
 #define MAX_SEGMENTS 500000L /* 2 x 500,000 + 1 primitives */
 #define SAME_RADIUS 1e-6     /* Radiance's FTINY */
 
+static const char synopsis[] = "genworm material name x(t) y(t) z(t) r(t) nseg [-e expr] [-f file]";
+
 static icg_status usage(const char *msg, const char *word, icg_error *err)
 {
-    return icg_error_set(err, ICG_ERR_INPUT,
-                         PROG ": %s%s%s%s (usage: genworm material name x(t) y(t) z(t) r(t) nseg "
-                         "[-e expr] [-f file])",
-                         msg, word ? " '" : "", word ? word : "", word ? "'" : "");
+    return icg_gen_usage(synopsis, msg, word, err);
 }
 
 typedef struct {
