@@ -11,45 +11,23 @@
 #include <string.h>
 
 #include "base/input.h"
-#include "pattern.h"
+#include "pattern_internal.h"
 
 #define MAX_DATA_VALUES (64L << 20) /* 256 MiB of floats: a data file, not a disk */
 
-/* Numbers of a data file, read one at a time with the line they are on. */
-typedef struct {
-    const char *path;
-    FILE *fp;
-    int line;
-} reader;
+typedef icg_word_reader reader;
 
+/* The next number of a data file. */
 static icg_status next_number(reader *r, double *v, const char *what, icg_error *err)
 {
-    int c;
-    for (;;) { /* white space and # comments */
-        c = getc(r->fp);
-        if (c == '#')
-            while ((c = getc(r->fp)) != EOF && c != '\n')
-                ;
-        if (c == '\n')
-            r->line++;
-        else if (!(c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'))
-            break;
-    }
-    if (c == EOF)
+    char word[ICG_WORD_MAX];
+    bool at_end;
+    icg_status st = icg_next_word(r, word, &at_end, what, err);
+    if (st)
+        return st;
+    if (at_end)
         return icg_error_set(err, ICG_ERR_INPUT, "%s:%d: the file ends where %s was expected", r->path, r->line,
                              what);
-    char word[64];
-    size_t n = 0;
-    while (c != EOF && !(c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v')) {
-        if (n + 1 >= sizeof word)
-            return icg_error_set(err, ICG_ERR_INPUT, "%s:%d: expected %s, got a word of more than 63 characters",
-                                 r->path, r->line, what);
-        word[n++] = (char)c;
-        c = getc(r->fp);
-    }
-    if (c != EOF)
-        ungetc(c, r->fp);
-    word[n] = '\0';
     char *end;
     *v = strtod(word, &end);
     if (*end || end == word || !isfinite(*v))

@@ -20,7 +20,7 @@
 #include <string.h>
 
 #include "base/input.h"
-#include "pattern.h"
+#include "pattern_internal.h"
 
 #define MAX_GLYPH_VERTICES 32000         /* Radiance's limit for one glyph */
 #define MAX_FONT_VERTICES (1L << 20)     /* the whole font */
@@ -39,34 +39,19 @@ struct icg_font {
     int mean_width, mean_height;
 };
 
-/* Integers of a font file, one word at a time, with the line they are on. */
-typedef struct {
-    const char *path;
-    FILE *fp;
-    int line;
-} reader;
+typedef icg_word_reader reader;
 
-static bool is_space(int c)
-{
-    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
-}
-
-/* The next integer; *eof is set (and ICG_OK returned) when the file ends
- * before it and eof is not NULL; with eof NULL the end is an error. */
+/* The next integer of a font file; *eof is set (and ICG_OK returned) when
+ * the file ends before it and eof is not NULL; with eof NULL the end is an
+ * error. */
 static icg_status next_int(reader *r, long *v, bool *eof, const char *what, icg_error *err)
 {
-    int c;
-    for (;;) {
-        c = getc(r->fp);
-        if (c == '#')
-            while ((c = getc(r->fp)) != EOF && c != '\n')
-                ;
-        if (c == '\n')
-            r->line++;
-        else if (!is_space(c))
-            break;
-    }
-    if (c == EOF) {
+    char word[ICG_WORD_MAX];
+    bool at_end;
+    icg_status st = icg_next_word(r, word, &at_end, what, err);
+    if (st)
+        return st;
+    if (at_end) {
         if (eof) {
             *eof = true;
             return ICG_OK;
@@ -74,18 +59,6 @@ static icg_status next_int(reader *r, long *v, bool *eof, const char *what, icg_
         return icg_error_set(err, ICG_ERR_INPUT, "%s:%d: the font file ends where %s was expected", r->path,
                              r->line, what);
     }
-    char word[64];
-    size_t n = 0;
-    while (c != EOF && !is_space(c) && c != '#') {
-        if (n + 1 >= sizeof word)
-            return icg_error_set(err, ICG_ERR_INPUT, "%s:%d: expected %s, got a word of more than 63 characters",
-                                 r->path, r->line, what);
-        word[n++] = (char)c;
-        c = getc(r->fp);
-    }
-    if (c != EOF)
-        ungetc(c, r->fp);
-    word[n] = '\0';
     const char *p = word + (word[0] == '+' || word[0] == '-');
     bool digits = *p != '\0';
     for (; *p; p++)
@@ -195,7 +168,7 @@ static icg_status read_glyph(reader *r, icg_font *f, int code, long *vertices, l
 icg_status icg_font_load(const char *path, icg_font **out, icg_error *err)
 {
     *out = NULL;
-    reader r = {.path = path, .line = 1};
+    reader r = {.path = path, .line = 1, .hash_ends_word = true};
     icg_status opened = icg_input_open(path, "r", "font file", &r.fp, NULL, err);
     if (opened)
         return opened;
