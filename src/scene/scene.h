@@ -203,12 +203,14 @@ typedef struct {
 } icg_hit;
 
 /* How far a ray leaving point p, reached along a ray of length t, starts
- * from it against finding its own surface again: 1e-5 of the larger of |p|
- * (largest coordinate) and t, at least 1e-8. A float position carries about
- * 1e-7 of its magnitude and a hit point the error of org + t dir, so this
- * stays about 100 times clear of both wherever the point is; it does not
- * depend on the scene's extent (a small object far away does not push every
- * ray of the scene off its surfaces). */
+ * from it against finding its own surface again: 1e-5 of p's largest
+ * coordinate (at least 1e-8) plus 1e-6 of t. A float position carries about
+ * 1e-7 of its magnitude (the first term stays about 100 times clear of it)
+ * and a hit point the error of org + t dir, a few float steps of t (the
+ * second term, about 10 times clear: more would shift the rays leaving a
+ * small glass sphere seen from afar, 3% at its rim). It does not depend on
+ * the scene's extent, so a small object far away does not push every ray
+ * of the scene off its surfaces. */
 float icg_ray_offset(const float p[3], float t);
 
 typedef struct icg_scene icg_scene;
