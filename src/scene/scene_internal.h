@@ -3,6 +3,7 @@
 #ifndef ICG_SCENE_INTERNAL_H
 #define ICG_SCENE_INTERNAL_H
 
+#include <cglm/types.h>
 #include <embree3/rtcore.h>
 
 #include "scene.h"
@@ -14,7 +15,8 @@
  * an affine transform (world = m * local) plus what the parser needs to
  * transform radii and orientation, and xform's renaming options. */
 typedef struct {
-    _Alignas(16) float m[4][4]; /* column-major (cglm mat4): m[col][row]; aligned as cglm's SIMD code needs */
+    mat4 m;              /* column-major: m[col][row]; cglm's own type, so its alignment is the one its
+                            SIMD code needs and clang sees it (-Walign-mismatch) */
     float scale;         /* uniform scale factor, > 0 (xform allows only uniform scale) */
     bool mirrored;       /* determinant < 0: polygon vertex order is reversed */
     bool inverted;       /* xform -I: surfaces turned inside out (polygons reversed, spheres
