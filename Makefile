@@ -32,7 +32,8 @@ SCENEGEN = $(BUILD)/scenegen
 BENCH_SRC = $(wildcard bench/*.c)
 BENCH_BIN = $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 
-.PHONY: all deps test unit integration asan tsan bench install clean help demo cornell scenes radiance-suite
+.PHONY: all deps test unit integration asan tsan bench install clean help demo cornell scenes radiance-suite \
+        fuzz fuzz-build fuzz-regress
 
 all: deps $(BIN)
 
@@ -41,6 +42,8 @@ help:
 	@echo "make test       unit and integration tests"
 	@echo "make asan       build with AddressSanitizer+UBSan and run the tests"
 	@echo "make tsan       the concurrent cache test under ThreadSanitizer"
+	@echo "make fuzz       build the libFuzzer harnesses (clang) and run each for FUZZ_SECONDS (60) on its corpus"
+	@echo "make fuzz-regress  replay fuzz/regressions/ and fuzz/corpus/ through the harnesses (part of make test)"
 	@echo "make bench      benchmarks (prints figures)"
 	@echo "make cornell    render scenes/cornell to out/cornell.exr and out/cornell.png"
 	@echo "make demo       two-pass pipeline on the corridor walk-through (240 frames) into out/demo/"
@@ -91,7 +94,7 @@ unit: deps $(TEST_BIN)
 integration: deps scenes $(BIN) $(TOOL_BIN)
 	@ICGRID=$(abspath $(BIN)) TOOLS=$(abspath $(BUILD)/tools) SANITIZED=$(if $(SAN),1,0) tests/run-integration.sh
 
-test: unit integration
+test: unit integration fuzz-regress
 
 # Sanitizer build in its own tree so it never mixes with the normal objects.
 asan: deps
@@ -104,6 +107,38 @@ tsan: deps
 	$(MAKE) --no-print-directory BUILD=build-tsan OPT="-O1 -g" SAN="-fsanitize=thread" \
 	    build-tsan/tests/test_icache_threads
 	TSAN_OPTIONS=halt_on_error=1 build-tsan/tests/test_icache_threads
+
+# libFuzzer harnesses (fuzz/, docs/RELIABILITY.md): the library again with
+# clang, coverage and ASan+UBSan in build-fuzz/, each harness linked with
+# libFuzzer. `make fuzz` runs each for FUZZ_SECONDS on its corpus (new
+# inputs and crashes go to build-fuzz/out/NAME/, never to fuzz/corpus/);
+# `make -j2 fuzz` runs two at once. FUZZERS=scene make fuzz runs one.
+FUZZ_BUILD   = build-fuzz
+FUZZ_OPT     = -O1 -g -fno-omit-frame-pointer
+FUZZ_SAN     = -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+FUZZERS     ?= scene view cache exr rgbe
+FUZZ_SECONDS ?= 60
+FUZZ_BIN     = $(FUZZERS:%=$(FUZZ_BUILD)/fuzz/fuzz_%)
+
+fuzz-build: deps
+	@command -v clang >/dev/null 2>&1 || { echo "make fuzz: clang is not installed (scripts/deps.sh --test installs it)" >&2; exit 2; }
+	@$(MAKE) --no-print-directory BUILD=$(FUZZ_BUILD) CC=clang OPT="$(FUZZ_OPT)" SAN="$(FUZZ_SAN)" $(FUZZ_BIN)
+
+fuzz: $(FUZZERS:%=fuzz-run-%)
+
+fuzz-run-%: fuzz-build
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) fuzz/run.sh run $(FUZZ_BUILD) $*
+
+fuzz-regress: fuzz-build
+	@fuzz/run.sh regress $(FUZZ_BUILD) $(FUZZERS)
+
+# a harness: the library's objects are built with the fuzzer's coverage
+# (FUZZ_SAN), the harness links libFuzzer's main; fuzz_scene aborts if a
+# program would ever run (icg_command_capture wrapped)
+$(BUILD)/fuzz/fuzz_scene: FUZZ_LINK = -Wl,--wrap=icg_command_capture
+$(BUILD)/fuzz/fuzz_%: fuzz/fuzz_%.c $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -fsanitize=fuzzer -o $@ $< $(LIB) $(DEP_LIBS) $(LDFLAGS) $(FUZZ_LINK)
 
 bench: deps $(BIN) $(BENCH_BIN) $(TOOL_BIN)
 	@ICGRID=$(abspath $(BIN)) BUILD=$(BUILD) bench/run.sh
@@ -133,6 +168,6 @@ install: all
 	install -m 755 $(BIN) $(DESTDIR)$(PREFIX)/bin/icgrid
 
 clean:
-	rm -rf build build-asan build-tsan bin
+	rm -rf build build-asan build-tsan build-fuzz bin
 
--include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d)
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(wildcard $(BUILD)/fuzz/*.d)
