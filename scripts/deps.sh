@@ -4,7 +4,11 @@
 #   scripts/deps.sh          build and run: compilers and libraries
 #   scripts/deps.sh --test   also what the tests use: Radiance 6.0 (pyradiance),
 #                            valgrind, Slurm and MUNGE (scripts/grid/slurm-local.sh
-#                            starts a one-node cluster of them for the tests)
+#                            starts a one-node cluster of them for the tests), and
+#                            clang with libFuzzer for `make fuzz` and the replay of
+#                            fuzz/regressions/ in `make test` (bookworm's clang 14:
+#                            its sanitizer and libFuzzer runtimes are the package
+#                            libclang-rt-14-dev, only a recommendation of clang)
 set -euo pipefail
 
 packages=(
@@ -45,7 +49,7 @@ install_pyradiance() {
 main() {
     install_debian "${packages[@]}"
     if [ "${1:-}" = "--test" ]; then
-        install_debian valgrind slurm-wlm munge
+        install_debian valgrind slurm-wlm munge clang libclang-rt-14-dev
         install_pyradiance
     fi
 }
