@@ -42,8 +42,10 @@ run)
     mkdir -p "$out/corpus" "$out/findings"
     log=$out/fuzz.log
     echo "fuzz $name: ${seconds}s, new inputs in $out/corpus, log $log"
+    dict=()
+    [[ -f fuzz/$name.dict ]] && dict=(-dict="fuzz/$name.dict")
     rc=0
-    "$bin" "${common[@]}" -max_len="$(max_len "$name")" -max_total_time="$seconds" \
+    "$bin" "${common[@]}" "${dict[@]}" -max_len="$(max_len "$name")" -max_total_time="$seconds" \
         -artifact_prefix="$out/findings/" -print_final_stats=1 \
         "$out/corpus" "fuzz/corpus/$name" >"$log" 2>&1 || rc=$?
     grep -E '^stat::number_of_executed_units|^Done ' "$log" | sed "s/^/fuzz $name: /" || true
