@@ -8,7 +8,5 @@
 
 /* x, y, z at 360 + i nm */
 extern const double icg_cie1931_cmf[ICG_CIE_COUNT][3];
-/* the integrals of x, y, z from 360 to 360 + i nm, each 1 at 830 nm */
-extern const double icg_cie1931_cumul[ICG_CIE_COUNT][3];
 
 #endif

@@ -13,6 +13,7 @@
  * negative). Three bands are taken as R, G, B as they are, as Radiance
  * takes them. */
 #include <math.h>
+#include <pthread.h>
 #include <string.h>
 
 #include "cie1931.h"
@@ -58,10 +59,28 @@ void icg_spectrum_resample(const double *src, int n, double swl0, double swl1, d
  * Radiance's, for smooth ones 1e-3 and less). */
 #define TABLE_SHIFT 1.5
 
+/* The integrals of x, y, z from 360 to 360 + i nm by the trapezoid rule,
+ * each divided by its whole (1 at 830 nm): derived once from the CIE's
+ * table, for every thread. */
+static double cumul[ICG_CIE_COUNT][3];
+static pthread_once_t cumul_once = PTHREAD_ONCE_INIT;
+
+static void integrate_cmf(void)
+{
+    for (int i = 1; i < ICG_CIE_COUNT; i++)
+        for (int c = 0; c < 3; c++)
+            cumul[i][c] = cumul[i - 1][c] + 0.5 * (icg_cie1931_cmf[i - 1][c] + icg_cie1931_cmf[i][c]);
+    double total[3] = {cumul[ICG_CIE_COUNT - 1][0], cumul[ICG_CIE_COUNT - 1][1], cumul[ICG_CIE_COUNT - 1][2]};
+    for (int i = 0; i < ICG_CIE_COUNT; i++)
+        for (int c = 0; c < 3; c++)
+            cumul[i][c] /= total[c];
+}
+
 /* The running integral of one colour-matching function at w nm (linear
  * between whole nm). */
 static double cumulative(int channel, double w)
 {
+    pthread_once(&cumul_once, integrate_cmf);
     w += TABLE_SHIFT;
     if (w <= ICG_CIE_FIRST)
         return 0;
@@ -69,7 +88,7 @@ static double cumulative(int channel, double w)
         return 1;
     int i = (int)w - ICG_CIE_FIRST;
     double f = w - floor(w);
-    return icg_cie1931_cumul[i][channel] * (1 - f) + icg_cie1931_cumul[i + 1][channel] * f;
+    return cumul[i][channel] * (1 - f) + cumul[i + 1][channel] * f;
 }
 
 void icg_spectrum_xyz(const double *bands, int n, double wl0, double wl1, double xyz[3])
