@@ -46,9 +46,21 @@ icg_status icg_prototype_add(icg_scene *s, const char *path, bool own_materials,
     return ICG_OK;
 }
 
+static void grow_bounds(float lo[3], float hi[3], const float p[3])
+{
+    for (int k = 0; k < 3; k++) {
+        lo[k] = fminf(lo[k], p[k]);
+        hi[k] = fmaxf(hi[k], p[k]);
+    }
+}
+
 void icg_prototype_mark_slots(icg_prototype *p)
 {
     const icg_scene *g = p->geometry;
+    for (int k = 0; k < 3; k++)
+        p->lo[k] = INFINITY, p->hi[k] = -INFINITY;
+    for (size_t v = 0; v < g->vertex_count; v++)
+        grow_bounds(p->lo, p->hi, g->vertices + 3 * v);
     for (size_t t = 0; t < g->triangle_count; t++)
         if (g->triangle_material[t] >= 0 && g->triangle_material[t] < p->slot_count)
             p->slot_used[g->triangle_material[t]] = 1;
@@ -73,22 +85,12 @@ bool icg_prototype_can_place(const icg_scene *s, const icg_prototype *p, const i
     return true;
 }
 
-static void grow_bounds(float lo[3], float hi[3], const float p[3])
-{
-    for (int k = 0; k < 3; k++) {
-        lo[k] = fminf(lo[k], p[k]);
-        hi[k] = fmaxf(hi[k], p[k]);
-    }
-}
-
 icg_status icg_instance_add(icg_scene *s, int prototype, const icg_xform *xf, int *material, icg_error *err)
 {
-    const icg_scene *g = s->prototypes[prototype].geometry;
-    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (size_t v = 0; v < g->vertex_count; v++)
-        grow_bounds(lo, hi, g->vertices + 3 * v);
-    for (int c = 0; c < 8 && g->vertex_count; c++) { /* the placed box stays within what icgrid traces */
-        float corner[3] = {c & 1 ? hi[0] : lo[0], c & 2 ? hi[1] : lo[1], c & 4 ? hi[2] : lo[2]}, w[3];
+    const icg_prototype *p = &s->prototypes[prototype];
+    for (int c = 0; c < 8 && p->lo[0] <= p->hi[0]; c++) { /* the placed box stays within what icgrid traces */
+        float corner[3] = {c & 1 ? p->hi[0] : p->lo[0], c & 2 ? p->hi[1] : p->lo[1], c & 4 ? p->hi[2] : p->lo[2]},
+              w[3];
         icg_xform_point(xf, corner, w);
         icg_status st = icg_check_point(w, err);
         if (st) {
@@ -127,14 +129,6 @@ void icg_instances_free(icg_scene *s)
 
 void icg_instances_bounds(icg_scene *s)
 {
-    for (int i = 0; i < s->prototype_count; i++) {
-        icg_prototype *p = &s->prototypes[i];
-        const icg_scene *g = p->geometry;
-        for (int k = 0; k < 3; k++)
-            p->lo[k] = INFINITY, p->hi[k] = -INFINITY;
-        for (size_t v = 0; g && v < g->vertex_count; v++)
-            grow_bounds(p->lo, p->hi, g->vertices + 3 * v);
-    }
     for (int i = 0; i < s->instance_count; i++) {
         const icg_prototype *p = &s->prototypes[s->instances[i].prototype];
         if (!(p->lo[0] <= p->hi[0]))

@@ -247,7 +247,8 @@ void icg_triangle_fill_hit(const icg_scene *g, unsigned prim, float u, float v, 
 
 /* Shared geometry (instances.c). icg_prototype_find gives the prototype of
  * a file read with or without its own materials, or -1; icg_prototype_add
- * makes an empty one (fill its geometry, then icg_prototype_mark_slots). */
+ * makes an empty one (fill its geometry, then icg_prototype_mark_slots, which
+ * notes the slots its triangles use and its bounds). */
 int icg_prototype_find(const icg_scene *s, const char *path, bool own_materials);
 icg_status icg_prototype_add(icg_scene *s, const char *path, bool own_materials, int slot_count, int *index,
                              icg_error *err);
