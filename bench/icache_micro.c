@@ -31,7 +31,7 @@ static icg_record make_record(int i)
         rec.pos[k] = 10 * icg_rng_float(&r);
     rec.normal[2] = 1;
     rec.irradiance[0] = rec.irradiance[1] = rec.irradiance[2] = 1;
-    rec.radius = 0.05f * powf(20, icg_rng_float(&r)); /* influence 0.01 to 0.2 m at -aa 0.2 */
+    icg_record_make_round(&rec, 0.05f * powf(20, icg_rng_float(&r))); /* influence 0.01 to 0.2 m at -aa 0.2 */
     return rec;
 }
 

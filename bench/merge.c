@@ -70,7 +70,7 @@ static icg_record make_record(icg_rng *r, int shard)
         rec.rot_grad[k] = 0.1f * (icg_rng_float(r) - 0.5f);
         rec.trans_grad[k] = 0.1f * (icg_rng_float(r) - 0.5f);
     }
-    rec.radius = 0.03f * powf(10.0f / 3.0f, icg_rng_float(r));
+    icg_record_make_round(&rec, 0.03f * powf(10.0f / 3.0f, icg_rng_float(r)));
     rec.level = icg_rng_float(r) < 0.7f ? 0 : 1;
     return rec;
 }

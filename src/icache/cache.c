@@ -2,10 +2,12 @@
  * entry storage in chunks that never move, lookup by weighted interpolation
  * and the computation of new records. */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/color.h"
 #include "icache_internal.h"
 
 void icg_ambient_options_default(icg_ambient_options *opt)
@@ -136,13 +138,13 @@ const icg_ambient_options *icg_cache_options(const icg_cache *c) { return &c->op
 
 float icg_ambient_level_accuracy(const icg_ambient_options *opt, int level)
 {
-    /* A deeper level's error reaches the image through the hemisphere
-     * average of every record above it, and damped by the reflectances on
-     * the way, so it may be coarser (Radiance relaxes its deeper lookups
-     * too, by ray weight). Levels stay exact: no record serves another
-     * level, so no bounce is counted twice. */
-    float a = opt->accuracy * (float)(1 + level);
-    return a < 0.5f ? a : (opt->accuracy > 0.5f ? opt->accuracy : 0.5f);
+    /* Radiance 5+: one accuracy at every level. A deeper level's error
+     * reaches the image damped by the reflectances on the way, so its
+     * records are made larger instead (icg_cache_compute), by 1/sqrt of the
+     * path's weight. Levels stay exact: no record serves another level, so
+     * no bounce is counted twice. */
+    (void)level;
+    return opt->accuracy;
 }
 
 float icg_cache_level_accuracy(const icg_cache *c, int level) { return icg_ambient_level_accuracy(&c->opt, level); }
@@ -230,10 +232,10 @@ static icg_entry *new_entry(icg_cache *c, uint32_t *slot, icg_error *err)
 static bool record_valid(const icg_record *r)
 {
     const float *f = &r->pos[0];
-    for (int i = 0; i < 16; i++)
+    for (int i = 0; i < (int)(offsetof(icg_record, level) / sizeof(float)); i++)
         if (!isfinite(f[i]))
             return false;
-    return r->radius > 0;
+    return r->radius[0] > 0 && r->radius[1] > 0;
 }
 
 icg_status icg_cache_insert(icg_cache *c, const icg_record *rec, icg_error *err)
@@ -255,27 +257,21 @@ typedef struct {
     const float *pos, *normal;
     float accuracy;
     double weight_sum, sum[3];
-    const icg_record *exact;
 } lookup_ctx;
 
 static void weigh(void *arg, const icg_record *rec)
 {
     lookup_ctx *l = arg;
-    if (l->exact)
-        return;
     /* most visited records are simply too far: reject them before the square roots */
     float dx = l->pos[0] - rec->pos[0], dy = l->pos[1] - rec->pos[1], dz = l->pos[2] - rec->pos[2];
-    float reach = l->accuracy * rec->radius;
-    if (dx * dx + dy * dy + dz * dz >= reach * reach || !icg_record_usable(rec, l->pos, l->normal, l->accuracy))
+    float reach = l->accuracy * rec->radius[1];
+    if (dx * dx + dy * dy + dz * dz >= reach * reach)
         return;
-    double e = icg_record_error(rec, l->pos, l->normal);
-    if (e < 1e-7) { /* computed here: its own value, exactly */
-        l->exact = rec;
+    double w = icg_record_weight(rec, l->pos, l->normal, l->accuracy);
+    if (!(w > 0))
         return;
-    }
     float irr[3];
     icg_record_extrapolate(rec, l->pos, l->normal, irr);
-    double w = 1.0 / e;
     l->weight_sum += w;
     for (int k = 0; k < 3; k++)
         l->sum[k] += w * irr[k];
@@ -284,16 +280,12 @@ static void weigh(void *arg, const icg_record *rec)
 /* The interpolated irradiance, or false when no record is usable. */
 static bool interpolate(icg_cache *c, int level, const float pos[3], const float normal[3], float irradiance[3])
 {
-    lookup_ctx l = {pos, normal, icg_cache_level_accuracy(c, level), 0, {0, 0, 0}, NULL};
+    lookup_ctx l = {pos, normal, icg_cache_level_accuracy(c, level), 0, {0, 0, 0}};
     icg_octree_visit(&c->levels[level], pos, weigh, &l);
-    if (l.exact) {
-        memcpy(irradiance, l.exact->irradiance, 3 * sizeof(float));
-    } else if (l.weight_sum > 0) {
-        for (int k = 0; k < 3; k++)
-            irradiance[k] = (float)(l.sum[k] / l.weight_sum);
-    } else {
+    if (!(l.weight_sum > 0))
         return false;
-    }
+    for (int k = 0; k < 3; k++)
+        irradiance[k] = (float)(l.sum[k] / l.weight_sum);
     return true;
 }
 
@@ -321,17 +313,49 @@ typedef struct {
     icg_record *rec;
 } clamp_ctx;
 
-/* Křivánek et al. 2006: a record's radius may not exceed a neighbour's by
- * more than their distance, so radii change smoothly across the surface. */
+/* Křivánek et al. 2006: a record's radii may not exceed a neighbour's
+ * longer one by more than their distance, so sizes change smoothly across
+ * the surface. */
 static void clamp_to_neighbour(void *arg, const icg_record *other)
 {
     icg_record *r = ((clamp_ctx *)arg)->rec;
     if (r->normal[0] * other->normal[0] + r->normal[1] * other->normal[1] + r->normal[2] * other->normal[2] < 0.9f)
         return;
     float d[3] = {r->pos[0] - other->pos[0], r->pos[1] - other->pos[1], r->pos[2] - other->pos[2]};
-    float limit = other->radius + sqrtf(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    if (r->radius > limit)
-        r->radius = limit;
+    float limit = other->radius[1] + sqrtf(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    for (int k = 0; k < 2; k++)
+        if (r->radius[k] > limit)
+            r->radius[k] = limit;
+}
+
+/* A new record's radii, after Radiance 5+: the Hessian's, no longer along
+ * either axis than the relative gradient allows (1 / |grad Y / Y|: a
+ * straight ramp has no curvature but must not be stretched), grown by
+ * 1/sqrt(weight) where the path's weight damps the record's error, held
+ * back by the neighbours, then limited (icg_record_clamp_radius). */
+static void size_record(const icg_cache *c, int level, float weight, icg_record *rec)
+{
+    float y = icg_luminance_f(rec->irradiance), across[3];
+    const float *n = rec->normal, *u = rec->axis;
+    across[0] = n[1] * u[2] - n[2] * u[1], across[1] = n[2] * u[0] - n[0] * u[2], across[2] = n[0] * u[1] - n[1] * u[0];
+    const float *g = rec->trans_grad;
+    float slope[2] = {fabsf(g[0] * u[0] + g[1] * u[1] + g[2] * u[2]),
+                      fabsf(g[0] * across[0] + g[1] * across[1] + g[2] * across[2])};
+    for (int k = 0; k < 2; k++)
+        if (y > 0 && rec->radius[k] * slope[k] > y)
+            rec->radius[k] = y / slope[k];
+    if (rec->radius[0] > rec->radius[1])
+        rec->radius[0] = rec->radius[1];
+    float grow = 1.0f / sqrtf(weight);
+    for (int k = 0; k < 2; k++) {
+        rec->radius[k] *= grow;
+        if (rec->radius[k] > c->r_max)
+            rec->radius[k] = c->r_max; /* bounds the neighbour search below */
+    }
+    clamp_ctx cc = {rec};
+    icg_octree_visit_within(&c->levels[level], rec->pos, icg_cache_level_accuracy(c, level) * rec->radius[1],
+                            clamp_to_neighbour, &cc);
+    icg_record_clamp_radius(rec, c->r_min, c->r_max);
 }
 
 icg_status icg_cache_compute(icg_cache *c, int level, const float pos[3], const float normal[3], float weight,
@@ -350,13 +374,7 @@ icg_status icg_cache_compute(icg_cache *c, int level, const float pos[3], const 
     icg_status st = icg_hemisphere_record(divisions, supersamples, level, pos, normal, trace, user, rng, &rec, err);
     if (st)
         return st;
-    if (rec.radius > c->r_max)
-        rec.radius = c->r_max; /* bounds the neighbour search below */
-    /* neighbours: the records whose influence meets this one's */
-    clamp_ctx cc = {&rec};
-    icg_octree_visit_within(&c->levels[level], rec.pos, icg_cache_level_accuracy(c, level) * rec.radius,
-                            clamp_to_neighbour, &cc);
-    icg_record_clamp_radius(&rec, c->r_min, c->r_max);
+    size_record(c, level, weight, &rec);
     memcpy(irradiance, rec.irradiance, 3 * sizeof(float));
     return icg_cache_insert(c, &rec, err);
 }

@@ -17,9 +17,11 @@ static void usage(FILE *fp)
                 "Looks into irradiance cache files (.icc, docs/CACHE_FORMAT.md). Each subcommand\n"
                 "checks the whole file first (magic, version, sizes, CRC-32, record values).\n\n"
                 "  info    the header (scene hash, ambient options, bounds), records per bounce\n"
-                "          level, validity radius min/mean/max, and the file's size in bytes\n"
+                "          level, the validity radii (shorter and longer) min/mean/max, and the\n"
+                "          file's size in bytes\n"
                 "  dump    one record a line, as Radiance's lookamb prints them: position, normal,\n"
-                "          irradiance RGB, radius, rotational and translational gradient, level\n"
+                "          irradiance RGB, radii (shorter, longer), the shorter's axis, rotational\n"
+                "          and translational gradient, level\n"
                 "  verify  prints \"FILE: ok, N records\" for each good file; exit status 2 if any\n"
                 "          file is bad, with the reason on stderr\n\n"
                 "options:\n"
@@ -66,13 +68,15 @@ static int cmd_info(const char *path)
         fprintf(stderr, "icgrid cache: out of memory\n");
         return 1;
     }
-    double rmin = INFINITY, rmax = 0, rsum = 0;
+    double rmin[2] = {INFINITY, INFINITY}, rmax[2] = {0, 0}, rsum[2] = {0, 0};
     for (uint64_t i = 0; i < h.record_count; i++) {
         per_level[recs[i].level]++;
-        double r = recs[i].radius;
-        rmin = r < rmin ? r : rmin;
-        rmax = r > rmax ? r : rmax;
-        rsum += r;
+        for (int k = 0; k < 2; k++) {
+            double r = recs[i].radius[k];
+            rmin[k] = r < rmin[k] ? r : rmin[k];
+            rmax[k] = r > rmax[k] ? r : rmax[k];
+            rsum[k] += r;
+        }
     }
     uint64_t records_bytes = h.record_count * h.record_size;
     printf("file:         %s\n", path);
@@ -87,10 +91,12 @@ static int cmd_info(const char *path)
     printf("records:      %" PRIu64 "\n", h.record_count);
     for (size_t l = 0; l < levels; l++)
         printf("  level %-5zu %" PRIu64 "\n", l, per_level[l]);
-    if (h.record_count > 0)
-        printf("radius:       min %.6g mean %.6g max %.6g\n", rmin, rsum / (double)h.record_count, rmax);
-    else
+    if (h.record_count > 0) {
+        printf("radius:       min %.6g mean %.6g max %.6g\n", rmin[0], rsum[0] / (double)h.record_count, rmax[0]);
+        printf("radius long:  min %.6g mean %.6g max %.6g\n", rmin[1], rsum[1] / (double)h.record_count, rmax[1]);
+    } else {
         printf("radius:       -\n");
+    }
     printf("bytes:        %" PRIu64 " (header 100, records %" PRIu64 ", CRC-32 4)\n", 100 + records_bytes + 4,
            records_bytes);
     free(per_level);
@@ -109,13 +115,15 @@ static int cmd_dump(const char *path)
     /* %.9g: every float prints to a decimal that reads back bit for bit */
     printf("# %s: %" PRIu64 " records, scene hash %016" PRIx64 ", ", path, h.record_count, h.scene_hash);
     print_options(&h.options);
-    printf("\n# px py pz nx ny nz Er Eg Eb radius rgx rgy rgz tgx tgy tgz level\n");
+    printf("\n# px py pz nx ny nz Er Eg Eb r0 r1 ux uy uz rgx rgy rgz tgx tgy tgz level\n");
     for (uint64_t i = 0; i < h.record_count; i++) {
         const icg_record *r = &recs[i];
-        printf("%.9g %.9g %.9g  %.9g %.9g %.9g  %.9g %.9g %.9g  %.9g  %.9g %.9g %.9g  %.9g %.9g %.9g  %" PRIu32 "\n",
+        printf("%.9g %.9g %.9g  %.9g %.9g %.9g  %.9g %.9g %.9g  %.9g %.9g  %.9g %.9g %.9g  %.9g %.9g %.9g  "
+               "%.9g %.9g %.9g  %" PRIu32 "\n",
                (double)r->pos[0], (double)r->pos[1], (double)r->pos[2], (double)r->normal[0], (double)r->normal[1],
                (double)r->normal[2], (double)r->irradiance[0], (double)r->irradiance[1], (double)r->irradiance[2],
-               (double)r->radius, (double)r->rot_grad[0], (double)r->rot_grad[1], (double)r->rot_grad[2],
+               (double)r->radius[0], (double)r->radius[1], (double)r->axis[0], (double)r->axis[1],
+               (double)r->axis[2], (double)r->rot_grad[0], (double)r->rot_grad[1], (double)r->rot_grad[2],
                (double)r->trans_grad[0], (double)r->trans_grad[1], (double)r->trans_grad[2], r->level);
     }
     free(recs);

@@ -18,9 +18,9 @@
 
 #define ICC_MAGIC "ICGCACHE"
 #define ICC_MAGIC_SIZE 8
-#define ICC_VERSION 1u
+#define ICC_VERSION 2u /* 1: Ward's round records (icgrid before the Hessian), refused */
 #define ICC_HEADER_SIZE 100u
-#define ICC_RECORD_SIZE 68u
+#define ICC_RECORD_SIZE 84u
 #define ICC_TRAILER_SIZE 4u
 /* records decoded per read or write */
 #define ICC_CHUNK_RECORDS 4096u
@@ -47,7 +47,7 @@ enum {
 };
 
 _Static_assert(OFF_HEADER_END == ICC_HEADER_SIZE, "header layout");
-_Static_assert(sizeof(icg_record) == ICC_RECORD_SIZE, "icg_record is 68 bytes");
+_Static_assert(sizeof(icg_record) == ICC_RECORD_SIZE, "icg_record is 84 bytes");
 _Static_assert(sizeof(float) == 4, "IEEE single floats");
 
 /* ---- little-endian encoding ---- */
@@ -152,12 +152,14 @@ static void encode_record(unsigned char *p, const icg_record *r)
         put_f32(p + 12 + 4 * k, r->normal[k]);
         put_f32(p + 24 + 4 * k, r->irradiance[k]);
     }
-    put_f32(p + 36, r->radius);
+    put_f32(p + 36, r->radius[0]);
+    put_f32(p + 40, r->radius[1]);
     for (int k = 0; k < 3; k++) {
-        put_f32(p + 40 + 4 * k, r->rot_grad[k]);
-        put_f32(p + 52 + 4 * k, r->trans_grad[k]);
+        put_f32(p + 44 + 4 * k, r->axis[k]);
+        put_f32(p + 56 + 4 * k, r->rot_grad[k]);
+        put_f32(p + 68 + 4 * k, r->trans_grad[k]);
     }
-    put_u32(p + 64, r->level);
+    put_u32(p + 80, r->level);
 }
 
 static void decode_record(const unsigned char *p, icg_record *r)
@@ -168,12 +170,14 @@ static void decode_record(const unsigned char *p, icg_record *r)
         r->normal[k] = get_f32(p + 12 + 4 * k);
         r->irradiance[k] = get_f32(p + 24 + 4 * k);
     }
-    r->radius = get_f32(p + 36);
+    r->radius[0] = get_f32(p + 36);
+    r->radius[1] = get_f32(p + 40);
     for (int k = 0; k < 3; k++) {
-        r->rot_grad[k] = get_f32(p + 40 + 4 * k);
-        r->trans_grad[k] = get_f32(p + 52 + 4 * k);
+        r->axis[k] = get_f32(p + 44 + 4 * k);
+        r->rot_grad[k] = get_f32(p + 56 + 4 * k);
+        r->trans_grad[k] = get_f32(p + 68 + 4 * k);
     }
-    r->level = get_u32(p + 64);
+    r->level = get_u32(p + 80);
 }
 
 static uint32_t crc_update(uint32_t crc, const unsigned char *p, size_t n)
@@ -224,8 +228,16 @@ static bool record_values_bad(const icg_record *r, int32_t bounces, char *why, s
         return snprintf(why, size, "irradiance %g %g %g is not finite and non-negative", (double)r->irradiance[0],
                         (double)r->irradiance[1], (double)r->irradiance[2]),
                true;
-    if (!isfinite(r->radius) || !(r->radius > 0))
-        return snprintf(why, size, "radius %g is not a finite positive number", (double)r->radius), true;
+    if (!isfinite(r->radius[0]) || !isfinite(r->radius[1]) || !(r->radius[0] > 0) || !(r->radius[1] >= r->radius[0]))
+        return snprintf(why, size, "radii %g %g are not finite, positive and in increasing order",
+                        (double)r->radius[0], (double)r->radius[1]),
+               true;
+    double u2 = (double)r->axis[0] * r->axis[0] + (double)r->axis[1] * r->axis[1] + (double)r->axis[2] * r->axis[2];
+    double un = (double)r->axis[0] * r->normal[0] + (double)r->axis[1] * r->normal[1] + (double)r->axis[2] * r->normal[2];
+    if (!finite3(r->axis) || !(fabs(u2 - 1.0) <= 1e-3) || !(fabs(un) <= 1e-3))
+        return snprintf(why, size, "axis %g %g %g is not a unit vector in the tangent plane", (double)r->axis[0],
+                        (double)r->axis[1], (double)r->axis[2]),
+               true;
     if (!finite3(r->rot_grad))
         return snprintf(why, size, "rotational gradient %g %g %g is not finite", (double)r->rot_grad[0],
                         (double)r->rot_grad[1], (double)r->rot_grad[2]),
@@ -286,6 +298,13 @@ static icg_status load(const char *path, icg_cache_header *header, icg_record **
         goto done;
     }
     uint32_t version = get_u32(head + OFF_VERSION);
+    if (version == 1) { /* Ward's round records: their radii mean something else */
+        st = icg_error_set(err, ICG_ERR_INPUT,
+                           "%s: format version 1 (round records, icgrid before Hessian-sized records); "
+                           "this icgrid reads version %u: make the cache again",
+                           path, ICC_VERSION);
+        goto done;
+    }
     if (version != ICC_VERSION) {
         st = icg_error_set(err, ICG_ERR_INPUT, "%s: format version %" PRIu32 ", this icgrid reads version %u",
                            path, version, ICC_VERSION);

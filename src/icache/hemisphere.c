@@ -1,8 +1,9 @@
 /* hemisphere.c: a new record from stratified hemisphere sampling: M x N
  * cells (theta by phi, Radiance's split of -ad), cosine-weighted, jittered;
  * -as super-samples in the cells of highest estimated variance; the
- * irradiance, the harmonic mean distance, and Ward & Heckbert's (1992)
- * rotational and translational gradients from the same samples. */
+ * irradiance, Ward & Heckbert's (1992) rotational and translational
+ * gradients, and the ellipse of the irradiance Hessian (hessian.c) from the
+ * same samples. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +18,7 @@ typedef struct {
     float radiance[3];
     float lum;
     float distance;   /* of the first sample of the cell */
+    float hit[3];     /* where the first sample hit (far out along it when it escaped) */
     int samples;
 } cell;
 
@@ -29,7 +31,8 @@ static void to_world(const float t[3], const float b[3], const float n[3], doubl
 
 /* One jittered sample in cell (j, k) of an M x N stratification. */
 static void sample_cell(const icg_record *rec, const float t[3], const float b[3], int j, int k, int M, int N,
-                        icg_rng *rng, icg_trace_fn trace, void *user, float radiance[3], float *distance)
+                        icg_rng *rng, icg_trace_fn trace, void *user, float radiance[3], float *distance,
+                        float hit[3])
 {
     double u1 = (j + icg_rng_float(rng)) / M, u2 = (k + icg_rng_float(rng)) / N;
     double sin_t = sqrt(u1), cos_t = sqrt(1 - u1), phi = 2 * PI * u2, d[3];
@@ -41,6 +44,8 @@ static void sample_cell(const icg_record *rec, const float t[3], const float b[3
             radiance[c] = 0;
     if (!(*distance > 0))
         *distance = 1e-6f;
+    if (hit) /* the direction, for now: icg_hemisphere_record places it once all distances are known */
+        memcpy(hit, dir, sizeof dir);
 }
 
 /* After Radiance's ambsupersamp: extra samples go where the values vary
@@ -81,7 +86,7 @@ static void supersample(cell *cells, int M, int N, int extra, const icg_record *
         cell *cl = &cells[i];
         for (int s = 0; s < n; s++) {
             float rad[3], dist;
-            sample_cell(rec, t, b, i / N, i % N, M, N, rng, trace, user, rad, &dist);
+            sample_cell(rec, t, b, i / N, i % N, M, N, rng, trace, user, rad, &dist, NULL);
             cl->samples++;
             for (int c = 0; c < 3; c++) /* running mean of all the cell's samples */
                 cl->radiance[c] += (rad[c] - cl->radiance[c]) / (float)cl->samples;
@@ -153,6 +158,64 @@ static void gradients(const cell *cells, int M, int N, const float t[3], const f
     }
 }
 
+/* The triangle of cells a b c, with the value of its farthest vertex. */
+static void add_triangle(double h[3][3], const cell *cells, const float *value, int a, int b, int c,
+                         const float pos[3], const float normal[3])
+{
+    int far = cells[a].distance >= cells[b].distance ? a : b;
+    far = cells[far].distance >= cells[c].distance ? far : c;
+    icg_hessian_add_triangle(h, pos, normal, cells[a].hit, cells[b].hit, cells[c].hit, value[far]);
+}
+
+/* The record's ellipse from the Hessian of its normalised irradiance. The
+ * first samples' hit points form a mesh over the hemisphere: two triangles
+ * between neighbouring cells of neighbouring rings (the sectors wrap round)
+ * and a fan over the innermost ring, all running the same way round. Each
+ * cell's value is its luminance over the mean (times 0.99, plus 0.01, so
+ * that black cells still count as geometry; where everything is black the
+ * Hessian is of the geometry alone), as Radiance does. */
+static void ellipse(cell *cells, int M, int N, const float pos[3], const float normal[3], const float t[3],
+                    const float b[3], icg_record *rec)
+{
+    rec->radius[0] = rec->radius[1] = INFINITY;
+    memcpy(rec->axis, t, sizeof rec->axis);
+    float *value = malloc(sizeof *value * (size_t)(M * N));
+    if (!value)
+        return; /* without memory, no limit from curvature: R_max will do */
+    double mean = 0, far = 0;
+    for (int i = 0; i < M * N; i++) {
+        mean += cells[i].lum;
+        if (isfinite(cells[i].distance) && cells[i].distance > far)
+            far = cells[i].distance;
+    }
+    mean /= M * N;
+    /* escaped samples: far beyond everything that was hit, where their
+     * patches' form factors barely change as the point moves */
+    far = 100 * (far > 0 ? far : 1);
+    for (int i = 0; i < M * N; i++) {
+        cell *c = &cells[i];
+        double d = isfinite(c->distance) ? c->distance : far;
+        for (int k = 0; k < 3; k++)
+            c->hit[k] = (float)(pos[k] + d * c->hit[k]);
+        if (!isfinite(c->distance))
+            c->distance = (float)far;
+        value[i] = mean > 0 ? (float)(0.99 * c->lum / mean + 0.01) : 1.0f;
+    }
+    double h[3][3];
+    memset(h, 0, sizeof h);
+    for (int k = 1; k + 1 < N; k++) /* the cap: a fan over ring 0 */
+        add_triangle(h, cells, value, 0, k, k + 1, pos, normal);
+    for (int j = 0; j + 1 < M; j++)
+        for (int k = 0; k < N; k++) {
+            int k1 = (k + 1) % N;
+            int a = j * N + k, bb = j * N + k1, c = (j + 1) * N + k, d = (j + 1) * N + k1;
+            add_triangle(h, cells, value, a, c, bb, pos, normal);
+            add_triangle(h, cells, value, c, d, bb, pos, normal);
+        }
+    free(value);
+    icg_hessian_ellipse(h, t, b, rec->radius, rec->axis);
+}
+
 icg_status icg_hemisphere_record(int divisions, int supersamples, int level, const float pos[3],
                                  const float normal[3], icg_trace_fn trace, void *user, icg_rng *rng,
                                  icg_record *rec, icg_error *err)
@@ -173,15 +236,12 @@ icg_status icg_hemisphere_record(int divisions, int supersamples, int level, con
     rec->level = (uint32_t)level;
     float t[3], b[3];
     icg_onb(normal, t, b);
-    double inverse_sum = 0;
     for (int j = 0; j < M; j++)
         for (int k = 0; k < N; k++) {
             cell *c = &cells[j * N + k];
-            sample_cell(rec, t, b, j, k, M, N, rng, trace, user, c->radiance, &c->distance);
+            sample_cell(rec, t, b, j, k, M, N, rng, trace, user, c->radiance, &c->distance, c->hit);
             c->lum = icg_luminance_f(c->radiance);
             c->samples = 1;
-            if (isfinite(c->distance))
-                inverse_sum += 1.0 / c->distance;
         }
     if (supersamples > 0)
         supersample(cells, M, N, supersamples, rec, t, b, rng, trace, user);
@@ -191,9 +251,8 @@ icg_status icg_hemisphere_record(int divisions, int supersamples, int level, con
             sum[c] += cells[i].radiance[c];
     for (int c = 0; c < 3; c++)
         rec->irradiance[c] = (float)(PI * sum[c] / (M * N));
-    /* harmonic mean distance; escaped rays count as infinitely far */
-    rec->radius = inverse_sum > 0 ? (float)(M * N / inverse_sum) : INFINITY;
     gradients(cells, M, N, t, b, normal, rec->rot_grad, rec->trans_grad);
+    ellipse(cells, M, N, pos, normal, t, b, rec);
     free(cells);
     return ICG_OK;
 }

@@ -14,12 +14,17 @@
 #include "base/error.h"
 #include "base/rng.h"
 
-/* One cached value of indirect irradiance. 68 bytes; stored as is in files. */
+/* One cached value of indirect irradiance, valid over an ellipse in its
+ * tangent plane whose semi-axes come from the irradiance Hessian
+ * (Schwarzhaupt, Jensen & Jarosz 2012, as in Radiance 5+): large where
+ * irradiance is smooth, short across the direction it curves most.
+ * 84 bytes; stored field by field in files (docs/CACHE_FORMAT.md). */
 typedef struct {
     float pos[3];          /* world position P_i */
     float normal[3];       /* unit surface normal N_i, on the side the rays left from */
     float irradiance[3];   /* E_i, indirect irradiance RGB, W/m^2 */
-    float radius;          /* validity radius R_i: clamped harmonic mean distance, world units */
+    float radius[2];       /* validity radii, world units: [0] along `axis`, [1] along N_i x axis; [0] <= [1] */
+    float axis[3];         /* unit tangent: the direction of the shorter radius */
     float rot_grad[3];     /* rotational gradient of E_i's luminance (per radian, world axes) */
     float trans_grad[3];   /* translational gradient of E_i's luminance (per world unit) */
     uint32_t level;        /* bounce level: 0 where camera rays land, ab-1 at the last bounce */
@@ -62,8 +67,9 @@ bool icg_ambient_options_differ(const icg_ambient_options *a, const icg_ambient_
  * in `why` ("-ab 2147483647 is not in 1..100"). */
 bool icg_ambient_options_valid(const icg_ambient_options *opt, char *why, size_t size);
 
-/* The accuracy of a bounce level: -aa at level 0, (1 + level) x -aa deeper,
- * at most 0.5 (or -aa itself when that is larger). */
+/* The accuracy of a bounce level. Radiance 5+'s meaning: -aa at every
+ * level (deeper records are larger instead, by 1/sqrt of their path
+ * weight, icg_cache_compute). */
 float icg_ambient_level_accuracy(const icg_ambient_options *opt, int level);
 
 /* ---- the cache ---- */
@@ -144,12 +150,27 @@ size_t icg_cache_memory(const icg_cache *cache);
 
 /* ---- the math of one record, exposed for tests ---- */
 
-/* Ward's error of using rec at (pos, normal): |P-P_i|/R_i + sqrt(1 - N.N_i). */
-double icg_record_error(const icg_record *rec, const float pos[3], const float normal[3]);
+/* How far pos is from rec in units of its ellipse: the offset along the
+ * axis over radius[0], across it over radius[1], and out of the tangent
+ * plane over radius[0], combined as a Euclidean length. Usable below -aa. */
+double icg_record_distance(const icg_record *rec, const float pos[3]);
 
-/* Whether rec may be used at (pos, normal) with accuracy a: error below a and
- * the record not in front of the point. */
+/* The largest angle (radians) between normals at which a record may be
+ * used with accuracy a: 10 degrees plus a radians, as Radiance. */
+double icg_record_max_angle(float a);
+
+/* Radiance 5+'s interpolation weight of rec at (pos, normal) with accuracy
+ * a: (1 - distance / a) (1 - angle / max angle), a tent that reaches 0 at
+ * the ellipse's rim; 0 when the record is unusable (beyond either limit,
+ * facing away, or in front of the point). */
+double icg_record_weight(const icg_record *rec, const float pos[3], const float normal[3], float a);
+
+/* Whether rec may be used at (pos, normal) with accuracy a: its weight above 0. */
 bool icg_record_usable(const icg_record *rec, const float pos[3], const float normal[3], float a);
+
+/* Makes rec round, of radius r: both radii r, the axis a tangent of its
+ * normal (which must be set). For records made by hand: tests, benchmarks. */
+void icg_record_make_round(icg_record *rec, float r);
 
 /* rec's irradiance extrapolated to (pos, normal) with both gradients. */
 void icg_record_extrapolate(const icg_record *rec, const float pos[3], const float normal[3],

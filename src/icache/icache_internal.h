@@ -95,12 +95,22 @@ icg_status icg_hemisphere_record(int divisions, int supersamples, int level, con
                                  const float normal[3], icg_trace_fn trace, void *user, icg_rng *rng,
                                  icg_record *rec, icg_error *err);
 
-/* Radius limits (record.c): R_min/R_max, the translational gradient scaled
- * down where R was raised to R_min. (Ward & Heckbert's further limit
- * R <= Y/|grad| is left out: with gradients from ~1000 samples it shrank
- * records by their noise; measured on scenes/checks/indirect.rad at -aa 0.2,
- * leaving it out took 4.7 s to 3.3 s and the error from 0.053 to 0.051.) */
+/* Radius limits (record.c), Radiance 5+'s: radius[0] the shorter (the axis
+ * turned when they swap), at least R_min, radius[1] at most 2 radius[0] and
+ * R_max; the translational gradient capped so that it changes the value by
+ * at most the value itself across the ellipse. */
 void icg_record_clamp_radius(icg_record *rec, float r_min, float r_max);
+
+/* The irradiance Hessian (hessian.c): adds to h the Hessian at x (normal
+ * `normal`) of the irradiance from the flat triangle p0 p1 p2 of radiance
+ * `value`. Every triangle of one hemisphere must run the same way round. */
+void icg_hessian_add_triangle(double h[3][3], const float x[3], const float normal[3], const float p0[3],
+                              const float p1[3], const float p2[3], double value);
+/* The ellipse of a Hessian of normalised irradiance (mean 1), in the
+ * tangent plane (t, b): radius[0] = (4 / |lambda_max|)^(1/4) along the
+ * direction `axis` of the largest curvature, radius[1] across it (INFINITY
+ * where it does not curve). False when it does not curve at all. */
+bool icg_hessian_ellipse(const double h[3][3], const float t[3], const float b[3], float radius[2], float axis[3]);
 
 /* The one .icc writer (cachefile.c), for the files of this module: a header
  * (its scene hash, options and bounds), `count` records from get(source, i),

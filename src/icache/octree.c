@@ -183,7 +183,7 @@ static icg_status link_at_depth(icg_octree *t, icg_node *n, const float origin[3
 icg_status icg_octree_insert(icg_octree *t, uint32_t index, float accuracy, icg_error *err)
 {
     const icg_entry *e = icg_cache_entry(t->cache, index);
-    float r = accuracy * e->rec.radius;
+    float r = accuracy * e->rec.radius[1];
     /* the depth: down the record's own path while nodes stay at least 2r
      * across, through nodes already split, to a leaf with room (a full
      * leaf: one deeper, which splits it) */

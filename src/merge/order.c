@@ -22,24 +22,27 @@ static uint32_t float_order(float f)
     return (u & 0x80000000u) ? ~u : u | 0x80000000u;
 }
 
-static void record_floats(const icg_record *r, float f[16])
+#define RECORD_FLOATS 20
+
+static void record_floats(const icg_record *r, float f[RECORD_FLOATS])
 {
     memcpy(f, r->pos, sizeof r->pos);
     memcpy(f + 3, r->normal, sizeof r->normal);
     memcpy(f + 6, r->irradiance, sizeof r->irradiance);
-    f[9] = r->radius;
-    memcpy(f + 10, r->rot_grad, sizeof r->rot_grad);
-    memcpy(f + 13, r->trans_grad, sizeof r->trans_grad);
+    memcpy(f + 9, r->radius, sizeof r->radius);
+    memcpy(f + 11, r->axis, sizeof r->axis);
+    memcpy(f + 14, r->rot_grad, sizeof r->rot_grad);
+    memcpy(f + 17, r->trans_grad, sizeof r->trans_grad);
 }
 
 int icg_merge_record_cmp(const icg_record *a, const icg_record *b)
 {
     if (a->level != b->level)
         return a->level < b->level ? -1 : 1;
-    float fa[16], fb[16];
+    float fa[RECORD_FLOATS], fb[RECORD_FLOATS];
     record_floats(a, fa);
     record_floats(b, fb);
-    for (int k = 0; k < 16; k++) {
+    for (int k = 0; k < RECORD_FLOATS; k++) {
         uint32_t ka = float_order(fa[k]), kb = float_order(fb[k]);
         if (ka != kb)
             return ka < kb ? -1 : 1;

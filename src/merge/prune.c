@@ -1,10 +1,11 @@
 /* prune.c: which merged records are redundant. A record r is pruned when an
  * earlier kept record q of another shard, at the same level, covers it
  * mutually (icg_merge_redundant). Mutual coverage implies |P_q - P_r| <
- * a/2 x R_r, so one FLANN radius search around each record, in a k-d tree of
+ * a/2 x R_r (R_r its longer radius), so one FLANN radius search around each record, in a k-d tree of
  * its level's positions, finds every candidate; the criterion itself is then
  * checked exactly. */
 #include <float.h>
+#include <math.h>
 #include <limits.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,8 +27,14 @@ bool icg_merge_redundant(const icg_record *r, const icg_record *q, float accurac
         return false;
     if (icg_merge_record_cmp(r, q) == 0) /* two copies of one estimate, at any accuracy */
         return true;
+    /* each inside the other's ellipse shrunk to half, their normals within
+     * half the angle a lookup allows: any point either would serve, the
+     * other serves nearly as well */
     double half = 0.5 * accuracy;
-    return icg_record_error(q, r->pos, r->normal) < half && icg_record_error(r, q->pos, q->normal) < half;
+    float c = r->normal[0] * q->normal[0] + r->normal[1] * q->normal[1] + r->normal[2] * q->normal[2];
+    double angle = c >= 1 ? 0 : c <= 0 ? M_PI : sqrt(2.0 - 2.0 * c);
+    return angle < 0.5 * icg_record_max_angle(accuracy) && icg_record_distance(q, r->pos) < half &&
+           icg_record_distance(r, q->pos) < half;
 }
 
 typedef struct {
@@ -90,7 +97,7 @@ static icg_status prune_level(const icg_record *rec, const uint32_t *shard, size
     icg_status st = grow(&nb, err);
     const float half = 0.5f * accuracy;
     for (size_t i = 0; i < n && !st; i++) {
-        float reach = half * rec[i].radius;
+        float reach = half * rec[i].radius[1];
         /* never 0: identical positions must still be found */
         float radius2 = reach * reach * SEARCH_SLACK;
         if (!(radius2 >= FLT_MIN))

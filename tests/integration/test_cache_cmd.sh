@@ -55,8 +55,8 @@ run "render --cache-out writes a cache" 0 render -vf scenes/cornell/default.vf -
 left=$(find "$tmp" -name '*.tmp.*' -printf '%f ')
 [[ -z $left ]] || problem "temporary files left behind: $left"
 bytes=$(stat -c %s "$icc")
-records=$(((bytes - 104) / 68))
-[[ $((104 + 68 * records)) -eq $bytes ]] || problem "$icc: $bytes bytes is not 104 + 68 n"
+records=$(((bytes - 104) / 84))
+[[ $((104 + 84 * records)) -eq $bytes ]] || problem "$icc: $bytes bytes is not 104 + 84 n"
 [[ $records -gt 0 ]] || problem "$icc: no records"
 
 # ---- verify ------------------------------------------------------------------
@@ -68,7 +68,7 @@ fi
 
 # ---- info ----------------------------------------------------------------------
 if run "info" 0 cache info "$icc"; then
-    expect_in info "$tmp/stdout" "version 1, header 100 bytes, record 68 bytes"
+    expect_in info "$tmp/stdout" "version 2, header 100 bytes, record 84 bytes"
     expect_in info "$tmp/stdout" "-ab 1 -aa 0.2 "
     expect_in info "$tmp/stdout" "records:      $records"
     expect_in info "$tmp/stdout" "level 0     $records"
@@ -80,13 +80,14 @@ fi
 
 # ---- dump ----------------------------------------------------------------------
 if run "dump" 0 cache dump "$icc"; then
-    expect_in dump "$tmp/stdout" "# px py pz nx ny nz Er Eg Eb radius rgx rgy rgz tgx tgy tgz level"
+    expect_in dump "$tmp/stdout" "# px py pz nx ny nz Er Eg Eb r0 r1 ux uy uz rgx rgy rgz tgx tgy tgz level"
     lines=$(grep -vc '^#' "$tmp/stdout" || true)
     [[ $lines -eq $records ]] || problem "dump: $lines record lines, expected $records"
-    # 17 columns; unit normals, positive radius, level 0 (-ab 1)
+    # 21 columns; unit normals, positive radii in order, a unit axis, level 0 (-ab 1)
     bad=$(awk '!/^#/ {
-            n = sqrt($4 * $4 + $5 * $5 + $6 * $6)
-            if (NF != 17 || n < 0.999 || n > 1.001 || $10 <= 0 || $17 != 0 || $7 < 0 || $8 < 0 || $9 < 0)
+            n = sqrt($4 * $4 + $5 * $5 + $6 * $6); u = sqrt($12 * $12 + $13 * $13 + $14 * $14)
+            if (NF != 21 || n < 0.999 || n > 1.001 || $10 <= 0 || $11 < $10 || u < 0.999 || u > 1.001 ||
+                $21 != 0 || $7 < 0 || $8 < 0 || $9 < 0)
                 print NR ": " $0
           }' "$tmp/stdout" | head -3)
     [[ -z $bad ]] || problem "dump: impossible lines: $bad"
@@ -105,12 +106,12 @@ refused() {
 }
 
 cp "$icc" "$tmp/flipped.icc"
-flip_byte "$tmp/flipped.icc" $((100 + 68 * (records / 2) + 37))
+flip_byte "$tmp/flipped.icc" $((100 + 84 * (records / 2) + 37))
 refused "a flipped byte" "$tmp/flipped.icc" "corrupt: CRC-32 "
 
-head -c $((bytes - 68)) "$icc" >"$tmp/short.icc"
+head -c $((bytes - 84)) "$icc" >"$tmp/short.icc"
 refused "a truncated file" "$tmp/short.icc" \
-    "truncated: the header says $records records ($bytes bytes), the file has $((bytes - 68)) bytes"
+    "truncated: the header says $records records ($bytes bytes), the file has $((bytes - 84)) bytes"
 
 cp "$icc" "$tmp/long.icc"
 printf 'garbage' >>"$tmp/long.icc"
@@ -118,7 +119,7 @@ refused "trailing bytes" "$tmp/long.icc" "trailing garbage: 7 bytes"
 
 cp "$icc" "$tmp/version.icc"
 printf '\007' | dd of="$tmp/version.icc" bs=1 seek=8 count=1 conv=notrunc status=none
-refused "a future version" "$tmp/version.icc" "format version 7, this icgrid reads version 1"
+refused "a future version" "$tmp/version.icc" "format version 7, this icgrid reads version 2"
 
 refused "a scene file" scenes/cornell/cornell.rad "not an icgrid cache file (bad magic)"
 refused "a missing file" "$tmp/missing.icc" "cannot open"

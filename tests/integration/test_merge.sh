@@ -18,7 +18,7 @@ problem() {
 
 scene=scenes/checks/indirect.rad
 opts=(-vf scenes/checks/indirect.vf -x 24 -y 24 -aa 0.2 -ab 1 -ad 64 -as 16 -q)
-records_of() { echo $((($(stat -c %s "$1") - 104) / 68)); }
+records_of() { echo $((($(stat -c %s "$1") - 104) / 84)); }
 
 # ---- two shards ------------------------------------------------------------------
 for seed in 1 2; do
@@ -99,13 +99,13 @@ refused "other options" \
 
 bytes=$(stat -c %s "$tmp/s2.icc")
 cp "$tmp/s2.icc" "$tmp/flipped.icc"
-printf '\377' | dd of="$tmp/flipped.icc" bs=1 seek=$((100 + 68 * (n2 / 2) + 5)) count=1 conv=notrunc status=none
+printf '\377' | dd of="$tmp/flipped.icc" bs=1 seek=$((100 + 84 * (n2 / 2) + 5)) count=1 conv=notrunc status=none
 refused "a flipped byte" "$tmp/flipped.icc: corrupt: CRC-32 " "$tmp/s1.icc" "$tmp/flipped.icc"
-head -c $((bytes - 68)) "$tmp/s2.icc" >"$tmp/short.icc"
+head -c $((bytes - 84)) "$tmp/s2.icc" >"$tmp/short.icc"
 refused "a truncated shard" "$tmp/short.icc: truncated" "$tmp/s1.icc" "$tmp/short.icc"
 cp "$tmp/s2.icc" "$tmp/version.icc"
 printf '\007' | dd of="$tmp/version.icc" bs=1 seek=8 count=1 conv=notrunc status=none
-refused "a future version" "$tmp/version.icc: format version 7, this icgrid reads version 1" \
+refused "a future version" "$tmp/version.icc: format version 7, this icgrid reads version 2" \
     "$tmp/version.icc" "$tmp/s1.icc"
 refused "a missing shard" "$tmp/none.icc: cannot open" "$tmp/s1.icc" "$tmp/none.icc"
 refused "a scene file" "$scene: not an icgrid cache file (bad magic)" "$tmp/s1.icc" "$scene"

@@ -20,11 +20,12 @@
 
 #include "scratch_dir.h"
 
+#include "base/onb.h"
 #include "icache/icache.h"
 
 #define SCENE_HASH 0x0123456789abcdefULL
 #define HEADER_SIZE 100
-#define RECORD_SIZE 68
+#define RECORD_SIZE 84
 
 static int make_dir(void **state)
 {
@@ -92,7 +93,11 @@ static icg_record test_record(uint32_t i)
         r.rot_grad[k] = ((float)icg_rng_u32(&rng) - 2147483648.0f) / 1e9f;
         r.trans_grad[k] = ((float)icg_rng_u32(&rng) - 2147483648.0f) / 3e9f;
     }
-    r.radius = 0.02f + (float)icg_rng_u32(&rng) / 4294967296.0f;
+    r.radius[0] = 0.02f + (float)icg_rng_u32(&rng) / 4294967296.0f;
+    r.radius[1] = r.radius[0] * (1.0f + (float)icg_rng_u32(&rng) / 4294967296.0f);
+    float t[3], b[3];
+    icg_onb(r.normal, t, b);
+    memcpy(r.axis, t, sizeof r.axis);
     r.level = i % 2;
     return r;
 }
@@ -262,8 +267,8 @@ static void header_holds_version_sizes_count_hash_options_and_bounds(void **stat
     icg_cache_header h;
     icg_error err;
     assert_int_equal(icg_cache_read_header(path, false, &h, &err), ICG_OK);
-    assert_int_equal(h.version, 1);
-    assert_int_equal(h.record_size, 68);
+    assert_int_equal(h.version, 2);
+    assert_int_equal(h.record_size, RECORD_SIZE);
     assert_int_equal(h.record_count, 3);
     assert_true(h.scene_hash == SCENE_HASH);
     icg_ambient_options want = test_options();
@@ -286,7 +291,7 @@ static void bytes_sit_at_the_documented_little_endian_offsets(void **state)
     unsigned char *b = scratch_slurp(path, &n);
     assert_int_equal(n, HEADER_SIZE + 2 * RECORD_SIZE + 4);
     assert_memory_equal(b, "ICGCACHE", 8);
-    assert_int_equal(le32(b + 8), 1);          /* version */
+    assert_int_equal(le32(b + 8), 2);          /* version */
     assert_int_equal(le32(b + 12), HEADER_SIZE);
     assert_int_equal(le32(b + 16), RECORD_SIZE);
     assert_int_equal(le32(b + 20), 0);         /* reserved */
@@ -305,18 +310,18 @@ static void bytes_sit_at_the_documented_little_endian_offsets(void **state)
     u = le32(b + 96);
     memcpy(&f, &u, 4);
     assert_true(f == HI[2]);                   /* bounds end the header */
-    /* record 1, field by field: pos, normal, irradiance, radius, rot_grad, trans_grad */
+    /* record 1, field by field: pos, normal, irradiance, radii, axis, rot_grad, trans_grad */
     icg_record r1 = test_record(1);
-    const float *want[] = {r1.pos, r1.normal, r1.irradiance, &r1.radius, r1.rot_grad, r1.trans_grad};
-    const int offset[] = {0, 12, 24, 36, 40, 52}, floats[] = {3, 3, 3, 1, 3, 3};
-    for (int field = 0; field < 6; field++) {
+    const float *want[] = {r1.pos, r1.normal, r1.irradiance, r1.radius, r1.axis, r1.rot_grad, r1.trans_grad};
+    const int offset[] = {0, 12, 24, 36, 44, 56, 68}, floats[] = {3, 3, 3, 2, 3, 3, 3};
+    for (int field = 0; field < 7; field++) {
         for (int k = 0; k < floats[field]; k++) {
             uint32_t bits;
             memcpy(&bits, &want[field][k], 4);
             assert_int_equal(le32(b + HEADER_SIZE + RECORD_SIZE + offset[field] + 4 * k), bits);
         }
     }
-    assert_int_equal(le32(b + HEADER_SIZE + RECORD_SIZE + 64), 1); /* level */
+    assert_int_equal(le32(b + HEADER_SIZE + RECORD_SIZE + 80), 1); /* level */
     assert_int_equal(le32(b + n - 4), (uint32_t)crc32(0L, b, (uInt)(n - 4)));
     free(b);
 }
@@ -354,7 +359,12 @@ static void a_future_version_is_refused_naming_both_versions(void **state)
     set_le32(b + 8, 7);
     fix_crc(b, n);
     spill(path, b, n);
-    expect_refused(path, "format version 7, this icgrid reads version 1");
+    expect_refused(path, "format version 7, this icgrid reads version 2");
+    set_le32(b + 8, 1); /* the round records of icgrid before the Hessian */
+    fix_crc(b, n);
+    spill(path, b, n);
+    expect_refused(path, "format version 1 (round records");
+    expect_refused(path, "make the cache again");
     free(b);
 }
 
@@ -455,11 +465,15 @@ static void a_nan_or_negative_radius_is_refused_even_with_a_good_crc(void **stat
     set_f32(radius, -0.5f);
     fix_crc(b, n);
     spill(path, b, n);
-    expect_refused(path, "record 2: radius -0.5");
+    expect_refused(path, "record 2: radii -0.5 ");
     set_f32(radius, NAN);
     fix_crc(b, n);
     spill(path, b, n);
-    expect_refused(path, "record 2: radius nan");
+    expect_refused(path, "record 2: radii nan ");
+    set_f32(radius, 1e6f); /* longer than the longer one */
+    fix_crc(b, n);
+    spill(path, b, n);
+    expect_refused(path, "not finite, positive and in increasing order");
     free(b);
 }
 
@@ -495,8 +509,9 @@ static void other_impossible_record_values_are_refused(void **state)
         {0, INFINITY, "record 0: position"},
         {12, 2.0f, "record 0: normal"},
         {28, -1.0f, "record 0: irradiance"},
-        {44, NAN, "record 0: rotational gradient"},
-        {60, -INFINITY, "record 0: translational gradient"},
+        {44, 2.0f, "record 0: axis"},
+        {60, NAN, "record 0: rotational gradient"},
+        {76, -INFINITY, "record 0: translational gradient"},
     };
     unsigned char *b = malloc(n);
     assert_non_null(b);
@@ -508,7 +523,7 @@ static void other_impossible_record_values_are_refused(void **state)
         expect_refused(path, cases[i].reason);
     }
     memcpy(b, good, n);
-    set_le32(b + HEADER_SIZE + 64, 2); /* level 2 in a cache of -ab 2 */
+    set_le32(b + HEADER_SIZE + 80, 2); /* level 2 in a cache of -ab 2 */
     fix_crc(b, n);
     spill(path, b, n);
     expect_refused(path, "record 0: bounce level 2 is not below -ab 2");
@@ -593,10 +608,10 @@ static void saving_an_array_writes_the_same_bytes_as_writing_the_cache(void **st
     free(f2);
 
     /* a record that reading would refuse: nothing is written, no temporary */
-    recs[4999].radius = -1;
+    recs[4999].radius[0] = -1;
     path_in_dir(from_array, sizeof from_array, "saved_bad.icc");
     assert_int_equal(icg_cache_file_save(from_array, &h, recs, 5000, &err), ICG_ERR_IO);
-    assert_non_null(strstr(err.message, "record 4999: radius -1"));
+    assert_non_null(strstr(err.message, "record 4999: radii -1 "));
     assert_int_equal(files_starting_with("saved_bad.icc"), 0);
     free(recs);
 }

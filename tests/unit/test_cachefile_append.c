@@ -56,7 +56,7 @@ static icg_record rec(uint32_t id)
     r.pos[0] = (float)id * 0.01f;
     r.normal[2] = 1;
     r.irradiance[0] = r.irradiance[1] = r.irradiance[2] = 1;
-    r.radius = 1;
+    icg_record_make_round(&r, 1);
     r.level = id % 2;
     return r;
 }

@@ -53,7 +53,7 @@ static icg_record good_record(uint32_t level)
     memset(&r, 0, sizeof r);
     r.normal[2] = 1;
     r.irradiance[0] = r.irradiance[1] = r.irradiance[2] = 0.5f;
-    r.radius = 0.1f;
+    icg_record_make_round(&r, 0.1f);
     r.level = level;
     return r;
 }

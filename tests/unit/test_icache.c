@@ -1,5 +1,6 @@
-/* The irradiance cache: Ward's weights, the gradients against known
- * answers, radius clamping, and the octree against an exhaustive search. */
+/* The irradiance cache: Radiance 5+'s elliptical weights, the gradients
+ * and the Hessian's ellipse against known answers, radius limits, and the
+ * octree against an exhaustive search. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -19,34 +20,44 @@ static icg_record grey_record(float x, float y, float z, float radius)
     r.pos[0] = x, r.pos[1] = y, r.pos[2] = z;
     r.normal[2] = 1;
     r.irradiance[0] = r.irradiance[1] = r.irradiance[2] = 1;
-    r.radius = radius;
+    icg_record_make_round(&r, radius);
     return r;
 }
 
-static void error_adds_distance_over_radius_and_normal_divergence(void **state)
+/* An ellipse of radii 1 along x and 2 along y, on the plane z = 0. */
+static void distance_is_measured_in_units_of_the_ellipse(void **state)
 {
     (void)state;
-    icg_record r = grey_record(0, 0, 0, 2);
-    float up[3] = {0, 0, 1}, p[3] = {1, 0, 0}, o[3] = {0, 0, 0};
-    assert_float_equal(icg_record_error(&r, p, up), 0.5, 1e-6);
-    float tilted[3] = {(float)sin(M_PI / 3), 0, 0.5f}; /* N . N_i = 0.5 */
-    assert_float_equal(icg_record_error(&r, o, tilted), sqrt(0.5), 1e-6);
-    float q[3] = {0.6f, 0.8f, 0}; /* distance 1 */
-    assert_float_equal(icg_record_error(&r, q, tilted), 0.5 + sqrt(0.5), 1e-6);
+    icg_record r = grey_record(0, 0, 0, 1);
+    r.radius[1] = 2;
+    assert_float_equal(r.axis[0], 1, 1e-6); /* make_round's tangent of +z */
+    float along[3] = {0.5f, 0, 0}, across[3] = {0, 1, 0}, above[3] = {0, 0, 0.5f}, both[3] = {0.3f, 0.8f, 0};
+    assert_float_equal(icg_record_distance(&r, along), 0.5, 1e-6);
+    assert_float_equal(icg_record_distance(&r, across), 0.5, 1e-6);
+    assert_float_equal(icg_record_distance(&r, above), 0.5, 1e-6); /* out of the plane: over the shorter */
+    assert_float_equal(icg_record_distance(&r, both), 0.5, 1e-6);
 }
 
-static void record_is_usable_only_below_the_accuracy_and_not_in_front(void **state)
+static void weight_is_radiance_s_tent_within_the_ellipse_and_the_angle(void **state)
 {
     (void)state;
     icg_record r = grey_record(0, 0, 0, 10);
     float up[3] = {0, 0, 1};
     float near[3] = {0.5f, 0, 0}, far[3] = {2, 0, 0};
-    assert_true(icg_record_usable(&r, near, up, 0.1f));   /* error 0.05 */
-    assert_false(icg_record_usable(&r, far, up, 0.1f));   /* error 0.2 */
+    assert_float_equal(icg_record_weight(&r, near, up, 0.1f), 0.5, 1e-6); /* distance 0.05 of 0.1 */
+    assert_true(icg_record_usable(&r, near, up, 0.1f));
+    assert_false(icg_record_usable(&r, far, up, 0.1f));   /* distance 0.2 */
     float below[3] = {0, 0, -0.9f};                      /* the record is in front of it */
     assert_false(icg_record_usable(&r, below, up, 0.1f));
     float down[3] = {0, 0, -1};
     assert_false(icg_record_usable(&r, near, down, 0.1f)); /* the other side of the surface */
+    /* normals: up to 10 degrees plus a radians (0.2745 at a = 0.1) */
+    float o[3] = {0, 0, 0};
+    float tilt_in[3] = {(float)sin(0.2), 0, (float)cos(0.2)}, tilt_out[3] = {(float)sin(0.3), 0, (float)cos(0.3)};
+    double max_angle = icg_record_max_angle(0.1f), chord = sqrt(2 - 2 * cos(0.2));
+    assert_float_equal(max_angle, 10 * M_PI / 180 + 0.1, 1e-6);
+    assert_float_equal(icg_record_weight(&r, o, tilt_in, 0.1f), 1 - chord / max_angle, 1e-5);
+    assert_false(icg_record_usable(&r, o, tilt_out, 0.1f));
 }
 
 static void extrapolation_follows_both_gradients_in_proportion(void **state)
@@ -67,17 +78,32 @@ static void extrapolation_follows_both_gradients_in_proportion(void **state)
     assert_float_equal(e[2], 0.5 * scale, 1e-5);
 }
 
-static void radius_is_clamped_to_the_limits(void **state)
+static void radii_are_held_to_radiance_s_limits(void **state)
 {
     (void)state;
     icg_record r = grey_record(0, 0, 0, 50);
-    icg_record_clamp_radius(&r, 0.01f, 10);
-    assert_float_equal(r.radius, 10, 0);
+    icg_record_clamp_radius(&r, 0.01f, 10); /* R_max */
+    assert_float_equal(r.radius[0], 10, 0);
+    assert_float_equal(r.radius[1], 10, 0);
     r = grey_record(0, 0, 0, 0.5f);
-    r.trans_grad[1] = 1;
-    icg_record_clamp_radius(&r, 2, 10); /* raised to R_min: the gradient shrinks by R/R_min */
-    assert_float_equal(r.radius, 2, 0);
-    assert_float_equal(r.trans_grad[1], 0.25, 1e-6);
+    r.radius[1] = 0.8f;
+    icg_record_clamp_radius(&r, 2, 10); /* R_min */
+    assert_float_equal(r.radius[0], 2, 0);
+    assert_float_equal(r.radius[1], 2, 0);
+    r = grey_record(0, 0, 0, 1);
+    r.radius[1] = 5;
+    icg_record_clamp_radius(&r, 0.01f, 10); /* at most twice as long as wide */
+    assert_float_equal(r.radius[1], 2, 0);
+    r = grey_record(0, 0, 0, 3);
+    r.radius[1] = 1.5f;
+    icg_record_clamp_radius(&r, 0.01f, 10); /* the shorter first: the axis turns to +y */
+    assert_float_equal(r.radius[0], 1.5, 0);
+    assert_float_equal(r.radius[1], 3, 0);
+    assert_float_equal(r.axis[1], 1, 1e-6);
+    r = grey_record(0, 0, 0, 2);
+    r.trans_grad[1] = 1; /* luminance 1, so 2 across the ellipse: capped to 1 */
+    icg_record_clamp_radius(&r, 0.01f, 10);
+    assert_float_equal(r.trans_grad[1], 0.5, 1e-6);
 }
 
 /* Radiance arriving from a sky-like environment L(w) = 1 + w_x: at normal
@@ -185,9 +211,49 @@ static void translational_gradient_matches_the_half_plane(void **state)
     assert_float_equal(rec.irradiance[0], M_PI * 2.0, 0.01 * M_PI * 2);
     assert_float_equal(rec.trans_grad[0], expect, 0.05 * expect);
     assert_float_equal(rec.trans_grad[1], 0, 0.05 * expect);
-    /* harmonic mean of h / cos(theta): cos averages 2/3 under cosine sampling */
-    assert_float_equal(rec.radius, 1.5 * hp.h, 0.01 * hp.h);
     icg_cache_free(c);
+}
+
+/* Under the half plane, the irradiance E(x) = pi (l0 + (l1 - l0) f(x)) with
+ * f(x) = 1/2 + x / (2 sqrt(x^2 + h^2)) curves only along x. At x = h,
+ * f'' = -3 / (2^(7/2) h^2), and the Hessian of E / E(h) (times Radiance's
+ * 0.99) gives the shorter radius (4 / |lambda|)^(1/4) along x; along y the
+ * irradiance does not change, so the longer radius is much longer. */
+static void hessian_ellipse_matches_the_half_plane(void **state)
+{
+    (void)state;
+    icg_rng rng;
+    icg_rng_seed(&rng, 6, 1);
+    half_plane hp = {2.0, 1.0, 3.0};
+    icg_record rec;
+    icg_error err;
+    float p[3] = {(float)hp.h, 0, 0}, n[3] = {0, 0, 1};
+    assert_int_equal(icg_hemisphere_record(4096, 0, 0, p, n, half_plane_trace, &hp, &rng, &rec, &err), ICG_OK);
+    double f = 0.5 + 1 / (2 * sqrt(2.0)), f2 = -3 / (pow(2, 3.5) * hp.h * hp.h);
+    double lambda = 0.99 * (hp.l1 - hp.l0) * f2 / (hp.l0 + (hp.l1 - hp.l0) * f);
+    double expect = pow(4 / fabs(lambda), 0.25);
+    assert_float_equal(rec.radius[0], expect, 0.1 * expect);
+    assert_true(fabsf(rec.axis[0]) > 0.95f);
+    assert_true(rec.radius[1] > 2 * rec.radius[0]);
+}
+
+/* Under a uniform ceiling the irradiance does not change at all: records
+ * are large. */
+static void uniform_light_leaves_the_radii_unlimited(void **state)
+{
+    (void)state;
+    icg_rng rng;
+    icg_rng_seed(&rng, 7, 1);
+    half_plane hp = {1.0, 2.0, 2.0};
+    icg_record rec;
+    icg_error err;
+    float p[3] = {0, 0, 0}, n[3] = {0, 0, 1};
+    assert_int_equal(icg_hemisphere_record(1024, 0, 0, p, n, half_plane_trace, &hp, &rng, &rec, &err), ICG_OK);
+    /* the mesh of hit points ends at the outermost ring of samples, short
+     * of the horizon, and the patch it covers curves a little as the point
+     * moves (Radiance's mesh ends the same way): 5.5 h here, against Ward's
+     * harmonic mean distance of 1.5 h */
+    assert_true(rec.radius[0] > 4 * hp.h);
 }
 
 /* Far from everything (distance 10), but next to a record of radius 1:
@@ -211,10 +277,10 @@ static void new_radius_is_clamped_by_its_neighbours(void **state)
     float p[3] = {0.5f, 0, 0}, n[3] = {0, 0, 1}, e[3];
     assert_int_equal(icg_cache_compute(c, 0, p, n, 1.0f, far_plane, NULL, &rng, e, &err), ICG_OK);
     const icg_record *fresh = icg_cache_record(c, 1);
-    assert_float_equal(fresh->radius, 1.5, 1e-5);
+    assert_float_equal(fresh->radius[1], 1.5, 1e-5);
     float q[3] = {-1, 9, 0};
     assert_int_equal(icg_cache_compute(c, 0, q, n, 1.0f, far_plane, NULL, &rng, e, &err), ICG_OK);
-    assert_true(icg_cache_record(c, 2)->radius > 3); /* too far to be held back */
+    assert_true(icg_cache_record(c, 2)->radius[0] > 3); /* too far to be held back */
     icg_cache_free(c);
 }
 
@@ -308,7 +374,7 @@ static void cache_refuses_records_of_levels_it_does_not_have(void **state)
     icg_error err;
     assert_int_equal(icg_cache_insert(c, &r, &err), ICG_ERR_INPUT);
     r.level = 1;
-    r.radius = NAN;
+    icg_record_make_round(&r, NAN);
     assert_int_equal(icg_cache_insert(c, &r, &err), ICG_ERR_INPUT);
     assert_int_equal(icg_cache_count(c), 0);
     icg_cache_free(c);
@@ -317,12 +383,14 @@ static void cache_refuses_records_of_levels_it_does_not_have(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(error_adds_distance_over_radius_and_normal_divergence),
-        cmocka_unit_test(record_is_usable_only_below_the_accuracy_and_not_in_front),
+        cmocka_unit_test(distance_is_measured_in_units_of_the_ellipse),
+        cmocka_unit_test(weight_is_radiance_s_tent_within_the_ellipse_and_the_angle),
         cmocka_unit_test(extrapolation_follows_both_gradients_in_proportion),
-        cmocka_unit_test(radius_is_clamped_to_the_limits),
+        cmocka_unit_test(radii_are_held_to_radiance_s_limits),
         cmocka_unit_test(rotational_gradient_matches_the_analytic_environment),
         cmocka_unit_test(translational_gradient_matches_the_half_plane),
+        cmocka_unit_test(hessian_ellipse_matches_the_half_plane),
+        cmocka_unit_test(uniform_light_leaves_the_radii_unlimited),
         cmocka_unit_test(super_samples_do_not_bias_the_irradiance),
         cmocka_unit_test(new_radius_is_clamped_by_its_neighbours),
         cmocka_unit_test(record_computed_at_a_point_is_returned_exactly_there),

@@ -11,7 +11,7 @@
 
 #include <cmocka.h>
 
-#include "icache/icache.h"
+#include "icache/icache_internal.h"
 
 #define WRITERS 3
 #define READERS 3
@@ -30,7 +30,7 @@ static icg_record record_of(int writer, int i)
         r.pos[k] = 20 * icg_rng_float(&rng) - 10;
     r.normal[2] = 1;
     r.irradiance[0] = r.irradiance[1] = r.irradiance[2] = (float)(writer * PER_WRITER + i + 1);
-    r.radius = 0.05f + icg_rng_float(&rng);
+    icg_record_make_round(&r, 0.05f + icg_rng_float(&rng));
     return r;
 }
 
@@ -63,6 +63,17 @@ static void *reader(void *arg)
     return (void *)(intptr_t)bad;
 }
 
+typedef struct {
+    const icg_record *want;
+    bool found;
+} find_ctx;
+
+static void find(void *arg, const icg_record *rec)
+{
+    find_ctx *f = arg;
+    f->found |= memcmp(rec, f->want, sizeof *rec) == 0;
+}
+
 static void concurrent_inserts_and_lookups_lose_nothing(void **state)
 {
     (void)state;
@@ -89,14 +100,16 @@ static void concurrent_inserts_and_lookups_lose_nothing(void **state)
         assert_int_equal((intptr_t)res, 0);
     }
     assert_int_equal(icg_cache_count(shared_cache), WRITERS * PER_WRITER);
-    /* every record is in the octree: looked up at its own point it answers itself */
+    /* every record is in the octree: a lookup at its own point finds it */
     float n[3] = {0, 0, 1};
     for (int wr = 0; wr < WRITERS; wr++)
         for (int i = 0; i < PER_WRITER; i++) {
             icg_record rec = record_of(wr, i);
+            find_ctx f = {&rec, false};
+            icg_octree_visit(&shared_cache->levels[0], rec.pos, find, &f);
+            assert_true(f.found);
             float e[3];
             assert_true(icg_cache_lookup(shared_cache, 0, rec.pos, n, e));
-            assert_float_equal(e[0], rec.irradiance[0], 0);
         }
     icg_cache_free(shared_cache);
 }

@@ -37,7 +37,7 @@ static int remove_dir(void **state)
 
 static const float LO[3] = {-1, -1, -1}, HI[3] = {9, 9, 9};
 
-/* -ab 2 -aa 0.2: a/2 is 0.1 at level 0 and 0.2 at level 1 */
+/* -ab 2 -aa 0.2: a/2 is 0.1 at every level */
 static icg_ambient_options test_options(void)
 {
     icg_ambient_options o;
@@ -68,7 +68,7 @@ static icg_record rec_at(float x, float y, float z, float radius, uint32_t level
     r.pos[2] = z;
     r.normal[2] = 1;
     r.irradiance[0] = r.irradiance[1] = r.irradiance[2] = 1;
-    r.radius = radius;
+    icg_record_make_round(&r, radius);
     r.level = level;
     return r;
 }
@@ -126,7 +126,7 @@ static void a_small_record_near_a_big_one_is_kept(void **state)
      * not the big one in the small one's (0.004 / 0.01 = 0.4): geometry
      * near the small one made it small, and the big one does not know */
     icg_record big = rec_at(2, 2, 0, 1.0f, 0), small = rec_at(2.004f, 2, 0, 0.01f, 0);
-    assert_true(icg_record_error(&big, small.pos, small.normal) < 0.1);
+    assert_true(icg_record_distance(&big, small.pos) < 0.1);
     assert_false(icg_merge_redundant(&small, &big, 0.2f));
     assert_false(icg_merge_redundant(&big, &small, 0.2f));
     icg_record r[2] = {big, small};
@@ -151,21 +151,33 @@ static void identical_records_of_several_shards_leave_one(void **state)
     assert_true(icg_merge_redundant(&one, &one, 1e-6f));
 }
 
-static void the_limit_is_half_the_level_accuracy_both_ways(void **state)
+static void the_limit_is_half_the_accuracy_both_ways_in_the_ellipses(void **state)
 {
     (void)state;
-    /* distance 0.15 R: above a/2 = 0.1 at level 0, below 0.2 at level 1 */
+    /* -aa 0.2 at every level: a/2 = 0.1. Distance 0.15 R apart: both stay;
+     * 0.05 R: one goes */
     icg_record r0[2] = {rec_at(1, 1, 0, 0.1f, 0), rec_at(1.015f, 1, 0, 0.1f, 0)};
-    icg_record r1[2] = {rec_at(1, 1, 0, 0.1f, 1), rec_at(1.015f, 1, 0, 0.1f, 1)};
+    icg_record r1[2] = {rec_at(1, 1, 0, 0.1f, 1), rec_at(1.005f, 1, 0, 0.1f, 1)};
     uint32_t sh[2] = {0, 1};
     assert_int_equal(merge_n(r0, sh, 2), 2);
     assert_int_equal(merge_n(r1, sh, 2), 1);
-    /* the normal term counts too: same place, normals 30 degrees apart
-     * (sqrt(1 - cos 30) = 0.37) */
+    /* ellipses 0.1 by 0.2, the longer along y: 0.015 apart along y is 0.075
+     * of it (one goes), along x 0.15 (both stay) */
+    icg_record e[2] = {rec_at(1, 1, 0, 0.1f, 0), rec_at(1, 1.015f, 0, 0.1f, 0)};
+    e[0].radius[1] = e[1].radius[1] = 0.2f;
+    assert_int_equal(merge_n(e, sh, 2), 1);
+    icg_record f[2] = {rec_at(1, 1, 0, 0.1f, 0), rec_at(1.015f, 1, 0, 0.1f, 0)};
+    f[0].radius[1] = f[1].radius[1] = 0.2f;
+    assert_int_equal(merge_n(f, sh, 2), 2);
+    /* the normals count too: same place, 30 degrees apart is beyond half
+     * of a lookup's 10 degrees + a radians; 5 degrees is within */
     icg_record t[2] = {rec_at(1, 1, 0, 0.1f, 1), rec_at(1, 1, 0, 0.1f, 1)};
     t[1].normal[0] = 0.5f;
     t[1].normal[2] = sqrtf(0.75f);
     assert_int_equal(merge_n(t, sh, 2), 2);
+    t[1].normal[0] = sinf(5 * (float)M_PI / 180);
+    t[1].normal[2] = cosf(5 * (float)M_PI / 180);
+    assert_int_equal(merge_n(t, sh, 2), 1);
 }
 
 static void only_a_kept_record_prunes(void **state)
@@ -277,7 +289,7 @@ static void the_merged_file_is_the_same_for_every_order_of_three_shards(void **s
         assert_true(st.records_out > 600);
         size_t size;
         unsigned char *got = scratch_slurp(out, &size);
-        assert_int_equal(size, 104 + 68 * st.records_out);
+        assert_int_equal(size, 104 + 84 * st.records_out);
         if (!want) {
             want = got;
             want_size = size;
@@ -447,12 +459,12 @@ static void a_corrupt_truncated_or_future_shard_is_refused(void **state)
     size_t n;
     unsigned char *b = scratch_slurp(good, &n);
 
-    b[100 + 68 * 7 + 3] ^= 0x40; /* a flipped bit in record 7 */
+    b[100 + 84 * 7 + 3] ^= 0x40; /* a flipped bit in record 7 */
     spill(bad, b, n);
     expect_refused(good, bad, bad, "corrupt: CRC-32");
-    b[100 + 68 * 7 + 3] ^= 0x40;
+    b[100 + 84 * 7 + 3] ^= 0x40;
 
-    spill(bad, b, n - 68);
+    spill(bad, b, n - 84);
     expect_refused(good, bad, bad, "truncated");
 
     b[8] = 7; /* version 7, with a CRC to match */
@@ -460,7 +472,7 @@ static void a_corrupt_truncated_or_future_shard_is_refused(void **state)
     for (int k = 0; k < 4; k++)
         b[n - 4 + k] = (unsigned char)(crc >> (8 * k));
     spill(bad, b, n);
-    expect_refused(good, bad, bad, "format version 7, this icgrid reads version 1");
+    expect_refused(good, bad, bad, "format version 7, this icgrid reads version 2");
     free(b);
 
     unlink(bad);
@@ -486,7 +498,7 @@ int main(void)
         cmocka_unit_test(records_of_different_levels_are_never_pruned),
         cmocka_unit_test(a_small_record_near_a_big_one_is_kept),
         cmocka_unit_test(identical_records_of_several_shards_leave_one),
-        cmocka_unit_test(the_limit_is_half_the_level_accuracy_both_ways),
+        cmocka_unit_test(the_limit_is_half_the_accuracy_both_ways_in_the_ellipses),
         cmocka_unit_test(only_a_kept_record_prunes),
         cmocka_unit_test(a_dense_cluster_is_searched_whole),
         cmocka_unit_test(the_merged_file_is_the_same_for_every_order_of_three_shards),
