@@ -173,10 +173,12 @@ const icg_record *icg_cache_record(const icg_cache *c, size_t index)
 
 icg_level_stats icg_cache_level_stats(const icg_cache *c, int level)
 {
-    icg_level_stats s = {0, 0};
+    icg_level_stats s = {0, 0, 0, 0};
     if (level >= 0 && level < c->level_count) {
         s.hits = atomic_load(&c->levels[level].hits);
         s.misses = atomic_load(&c->levels[level].misses);
+        s.visited = atomic_load(&c->levels[level].visited);
+        s.used = atomic_load(&c->levels[level].used);
     }
     return s;
 }
@@ -257,11 +259,13 @@ typedef struct {
     const float *pos, *normal;
     float accuracy;
     double weight_sum, sum[3];
+    uint64_t visited, used;
 } lookup_ctx;
 
 static void weigh(void *arg, const icg_record *rec)
 {
     lookup_ctx *l = arg;
+    l->visited++;
     /* most visited records are simply too far: reject them before the square roots */
     float dx = l->pos[0] - rec->pos[0], dy = l->pos[1] - rec->pos[1], dz = l->pos[2] - rec->pos[2];
     float reach = l->accuracy * rec->radius[1];
@@ -272,41 +276,54 @@ static void weigh(void *arg, const icg_record *rec)
         return;
     float irr[3];
     icg_record_extrapolate(rec, l->pos, l->normal, irr);
+    l->used++;
     l->weight_sum += w;
     for (int k = 0; k < 3; k++)
         l->sum[k] += w * irr[k];
 }
 
-/* The interpolated irradiance, or false when no record is usable. */
-static bool interpolate(icg_cache *c, int level, const float pos[3], const float normal[3], float irradiance[3])
+/* The interpolated irradiance, or false when no record is usable; counts
+ * the lookup into `counts`. */
+static bool interpolate(icg_cache *c, int level, const float pos[3], const float normal[3], float irradiance[3],
+                        icg_level_stats *counts)
 {
-    lookup_ctx l = {pos, normal, icg_cache_level_accuracy(c, level), 0, {0, 0, 0}};
+    lookup_ctx l = {pos, normal, icg_cache_level_accuracy(c, level), 0, {0, 0, 0}, 0, 0};
     icg_octree_visit(&c->levels[level], pos, weigh, &l);
-    if (!(l.weight_sum > 0))
-        return false;
-    for (int k = 0; k < 3; k++)
-        irradiance[k] = (float)(l.sum[k] / l.weight_sum);
-    return true;
+    counts->visited += l.visited;
+    counts->used += l.used;
+    bool hit = l.weight_sum > 0;
+    hit ? counts->hits++ : counts->misses++;
+    if (hit)
+        for (int k = 0; k < 3; k++)
+            irradiance[k] = (float)(l.sum[k] / l.weight_sum);
+    return hit;
+}
+
+/* Adds one level's counts to the cache's shared counters and zeroes them. */
+static void add_level_stats(icg_cache *c, int level, icg_level_stats *s)
+{
+    icg_octree *t = &c->levels[level];
+    atomic_fetch_add_explicit(&t->hits, s->hits, memory_order_relaxed);
+    atomic_fetch_add_explicit(&t->misses, s->misses, memory_order_relaxed);
+    atomic_fetch_add_explicit(&t->visited, s->visited, memory_order_relaxed);
+    atomic_fetch_add_explicit(&t->used, s->used, memory_order_relaxed);
+    memset(s, 0, sizeof *s);
 }
 
 bool icg_cache_lookup(icg_cache *c, int level, const float pos[3], const float normal[3], float irradiance[3])
 {
     if (level < 0 || level >= c->level_count)
         return false;
-    bool hit = interpolate(c, level, pos, normal, irradiance);
-    atomic_fetch_add_explicit(hit ? &c->levels[level].hits : &c->levels[level].misses, 1, memory_order_relaxed);
+    icg_level_stats counts = {0, 0, 0, 0};
+    bool hit = interpolate(c, level, pos, normal, irradiance, &counts);
+    add_level_stats(c, level, &counts);
     return hit;
 }
 
 void icg_cache_add_stats(icg_cache *c, icg_level_stats *counts)
 {
-    for (int l = 0; l < c->level_count; l++) {
-        if (counts[l].hits)
-            atomic_fetch_add_explicit(&c->levels[l].hits, counts[l].hits, memory_order_relaxed);
-        if (counts[l].misses)
-            atomic_fetch_add_explicit(&c->levels[l].misses, counts[l].misses, memory_order_relaxed);
-        counts[l].hits = counts[l].misses = 0;
-    }
+    for (int l = 0; l < c->level_count; l++)
+        add_level_stats(c, l, &counts[l]);
 }
 
 typedef struct {
@@ -387,9 +404,7 @@ icg_status icg_cache_irradiance(icg_cache *c, int level, const float pos[3], con
         if (icg_cache_lookup(c, level, pos, normal, irradiance))
             return ICG_OK;
     } else if (level >= 0 && level < c->level_count) {
-        bool hit = interpolate(c, level, pos, normal, irradiance);
-        hit ? counts[level].hits++ : counts[level].misses++;
-        if (hit)
+        if (interpolate(c, level, pos, normal, irradiance, &counts[level]))
             return ICG_OK;
     }
     return icg_cache_compute(c, level, pos, normal, weight, trace, user, rng, irradiance, err);

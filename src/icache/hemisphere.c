@@ -18,7 +18,7 @@ typedef struct {
     float radiance[3];
     float lum;
     float distance;   /* of the first sample of the cell */
-    float hit[3];     /* where the first sample hit (far out along it when it escaped) */
+    float hit[3];     /* the first sample's direction */
     int samples;
 } cell;
 
@@ -44,7 +44,7 @@ static void sample_cell(const icg_record *rec, const float t[3], const float b[3
             radiance[c] = 0;
     if (!(*distance > 0))
         *distance = 1e-6f;
-    if (hit) /* the direction, for now: icg_hemisphere_record places it once all distances are known */
+    if (hit) /* ellipse() places the hit point once all distances are known */
         memcpy(hit, dir, sizeof dir);
 }
 
@@ -159,12 +159,11 @@ static void gradients(const cell *cells, int M, int N, const float t[3], const f
 }
 
 /* The triangle of cells a b c, with the value of its farthest vertex. */
-static void add_triangle(double h[3][3], const cell *cells, const float *value, int a, int b, int c,
-                         const float pos[3], const float normal[3])
+static void add_triangle(icg_hessian_mesh *m, const cell *cells, const float *value, int a, int b, int c)
 {
     int far = cells[a].distance >= cells[b].distance ? a : b;
     far = cells[far].distance >= cells[c].distance ? far : c;
-    icg_hessian_add_triangle(h, pos, normal, cells[a].hit, cells[b].hit, cells[c].hit, value[far]);
+    icg_hessian_mesh_triangle(m, a, b, c, value[far]);
 }
 
 /* The record's ellipse from the Hessian of its normalised irradiance. The
@@ -173,46 +172,54 @@ static void add_triangle(double h[3][3], const cell *cells, const float *value, 
  * and a fan over the innermost ring, all running the same way round. Each
  * cell's value is its luminance over the mean (times 0.99, plus 0.01, so
  * that black cells still count as geometry; where everything is black the
- * Hessian is of the geometry alone), as Radiance does. */
+ * Hessian is of the geometry alone), as Radiance does. Without memory the
+ * radii stay unlimited by curvature, and R_max decides. */
 static void ellipse(cell *cells, int M, int N, const float pos[3], const float normal[3], const float t[3],
                     const float b[3], icg_record *rec)
 {
     rec->radius[0] = rec->radius[1] = INFINITY;
     memcpy(rec->axis, t, sizeof rec->axis);
-    float *value = malloc(sizeof *value * (size_t)(M * N));
-    if (!value)
-        return; /* without memory, no limit from curvature: R_max will do */
+    size_t n = (size_t)(M * N);
+    float *value = malloc(sizeof *value * n), (*points)[3] = malloc(sizeof *points * n);
+    icg_hessian_mesh mesh;
+    if (!value || !points || icg_hessian_mesh_init(&mesh, 2 * n, NULL)) {
+        free(value);
+        free(points);
+        return;
+    }
     double mean = 0, far = 0;
-    for (int i = 0; i < M * N; i++) {
+    for (size_t i = 0; i < n; i++) {
         mean += cells[i].lum;
         if (isfinite(cells[i].distance) && cells[i].distance > far)
             far = cells[i].distance;
     }
-    mean /= M * N;
+    mean /= (double)n;
     /* escaped samples: far beyond everything that was hit, where their
      * patches' form factors barely change as the point moves */
     far = 100 * (far > 0 ? far : 1);
-    for (int i = 0; i < M * N; i++) {
+    for (size_t i = 0; i < n; i++) {
         cell *c = &cells[i];
         double d = isfinite(c->distance) ? c->distance : far;
         for (int k = 0; k < 3; k++)
-            c->hit[k] = (float)(pos[k] + d * c->hit[k]);
+            points[i][k] = (float)(pos[k] + d * c->hit[k]);
         if (!isfinite(c->distance))
             c->distance = (float)far;
         value[i] = mean > 0 ? (float)(0.99 * c->lum / mean + 0.01) : 1.0f;
     }
-    double h[3][3];
-    memset(h, 0, sizeof h);
     for (int k = 1; k + 1 < N; k++) /* the cap: a fan over ring 0 */
-        add_triangle(h, cells, value, 0, k, k + 1, pos, normal);
+        add_triangle(&mesh, cells, value, 0, k, k + 1);
     for (int j = 0; j + 1 < M; j++)
         for (int k = 0; k < N; k++) {
             int k1 = (k + 1) % N;
             int a = j * N + k, bb = j * N + k1, c = (j + 1) * N + k, d = (j + 1) * N + k1;
-            add_triangle(h, cells, value, a, c, bb, pos, normal);
-            add_triangle(h, cells, value, c, d, bb, pos, normal);
+            add_triangle(&mesh, cells, value, a, c, bb);
+            add_triangle(&mesh, cells, value, c, d, bb);
         }
+    double h[3][3];
+    icg_hessian_mesh_sum(&mesh, (const float (*)[3])points, pos, normal, h);
+    icg_hessian_mesh_free(&mesh);
     free(value);
+    free(points);
     icg_hessian_ellipse(h, t, b, rec->radius, rec->axis);
 }
 

@@ -16,6 +16,7 @@
  * (4 / |lambda|)^(1/4) of the normalised irradiance, which is what -aa then
  * scales. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "icache_internal.h"
@@ -33,20 +34,24 @@ static void cross(const double *a, const double *b, double *out)
     out[2] = a[0] * b[1] - a[1] * b[0];
 }
 
+/* A symmetric 3x3 matrix as its six entries: xx yy zz xy xz yz. */
+enum { XX, YY, ZZ, XY, XZ, YZ };
+
 /* m += s (a b^T + b a^T) */
-static void add_sym(double m[3][3], double s, const double *a, const double *b)
+static inline void add_sym(double m[6], double s, const double *a, const double *b)
 {
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            m[i][j] += s * (a[i] * b[j] + a[j] * b[i]);
+    m[XX] += 2 * s * a[0] * b[0];
+    m[YY] += 2 * s * a[1] * b[1];
+    m[ZZ] += 2 * s * a[2] * b[2];
+    m[XY] += s * (a[0] * b[1] + a[1] * b[0]);
+    m[XZ] += s * (a[0] * b[2] + a[2] * b[0]);
+    m[YZ] += s * (a[1] * b[2] + a[2] * b[1]);
 }
 
 /* The Hessian of one edge's term of a patch's form factor, from a to b (the
  * patch's vertices relative to the receiving point), with receiving normal
- * n, added to h times `value`. The patch's edges run clockwise as seen from
- * the point; the sign does not matter for the radii, only that every
- * triangle runs the same way. */
-static void add_edge(double h[3][3], const double *a, const double *b, const double *n, double value)
+ * n, times `value`, added to h. Running the edge the other way negates it. */
+static void add_edge(double h[6], const double *a, const double *b, const double *n, double value)
 {
     vec3 e = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, c;
     cross(a, b, c);
@@ -65,30 +70,89 @@ static void add_edge(double h[3][3], const double *a, const double *b, const dou
     double k3 = (i2 - i3 * a2 - 2 * ea * j3) / e2;
     vec3 q = {i2 * a[0] + j2 * e[0], i2 * a[1] + j2 * e[1], i2 * a[2] + j2 * e[2]}, ne;
     cross(n, e, ne);
-    double nc = dot(n, c), m[3][3];
-    memset(m, 0, sizeof m);
-    add_sym(m, 1, ne, q);
-    add_sym(m, 2 * nc * i3, a, a);
-    add_sym(m, 2 * nc * k3, e, e);
-    add_sym(m, 4 * nc * j3, a, e);
-    for (int i = 0; i < 3; i++)
-        m[i][i] -= nc * i2;
-    double s = -value / PI;
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            h[i][j] += s * m[i][j];
+    double nc = dot(n, c), s = -value / PI;
+    add_sym(h, s, ne, q);
+    add_sym(h, s * 2 * nc * i3, a, a);
+    add_sym(h, s * 2 * nc * k3, e, e);
+    add_sym(h, s * 4 * nc * j3, a, e);
+    for (int i = XX; i <= ZZ; i++)
+        h[i] -= s * nc * i2;
 }
 
-void icg_hessian_add_triangle(double h[3][3], const float x[3], const float normal[3], const float p0[3],
-                              const float p1[3], const float p2[3], double value)
+/* Edges are shared by two triangles, which run them opposite ways: each is
+ * computed once, with the difference of its two triangles' values. */
+static uint64_t edge_key(int p, int q) { return ((uint64_t)(uint32_t)p << 32 | (uint32_t)q) + 1; }
+
+static icg_hessian_edge *find_edge(icg_hessian_mesh *m, int p, int q)
 {
-    vec3 r[3], n = {normal[0], normal[1], normal[2]};
-    const float *p[3] = {p0, p1, p2};
-    for (int v = 0; v < 3; v++)
-        for (int k = 0; k < 3; k++)
-            r[v][k] = (double)p[v][k] - x[k];
-    for (int v = 0; v < 3; v++)
-        add_edge(h, r[v], r[(v + 1) % 3], n, value);
+    uint64_t key = edge_key(p, q);
+    size_t mask = m->capacity - 1, i = (size_t)(key * 0x9E3779B97F4A7C15ull >> 20) & mask;
+    while (m->edges[i].key && m->edges[i].key != key)
+        i = (i + 1) & mask;
+    if (!m->edges[i].key) {
+        m->edges[i].key = key;
+        m->edges[i].value = 0;
+        m->used[m->count++] = (uint32_t)i;
+    }
+    return &m->edges[i];
+}
+
+icg_status icg_hessian_mesh_init(icg_hessian_mesh *m, size_t triangles, icg_error *err)
+{
+    size_t want = 4 * 3 * triangles + 16, cap = 16;
+    while (cap < want)
+        cap *= 2;
+    m->capacity = cap;
+    m->count = 0;
+    m->edges = calloc(cap, sizeof *m->edges);
+    m->used = malloc(cap * sizeof *m->used);
+    if (!m->edges || !m->used) {
+        icg_hessian_mesh_free(m);
+        return icg_error_set(err, ICG_ERR_NOMEM, "out of memory for a mesh of %zu triangles", triangles);
+    }
+    return ICG_OK;
+}
+
+void icg_hessian_mesh_free(icg_hessian_mesh *m)
+{
+    free(m->edges);
+    free(m->used);
+    m->edges = NULL;
+    m->used = NULL;
+}
+
+void icg_hessian_mesh_triangle(icg_hessian_mesh *m, int p0, int p1, int p2, double value)
+{
+    int v[3] = {p0, p1, p2};
+    for (int i = 0; i < 3; i++) {
+        int p = v[i], q = v[(i + 1) % 3];
+        if (p < q)
+            find_edge(m, p, q)->value += value;
+        else
+            find_edge(m, q, p)->value -= value;
+    }
+}
+
+void icg_hessian_mesh_sum(const icg_hessian_mesh *m, const float (*points)[3], const float x[3],
+                          const float normal[3], double h[3][3])
+{
+    double s[6] = {0, 0, 0, 0, 0, 0}, n[3] = {normal[0], normal[1], normal[2]};
+    for (size_t i = 0; i < m->count; i++) {
+        const icg_hessian_edge *e = &m->edges[m->used[i]];
+        if (e->value == 0) /* the same value on both sides: the terms cancel */
+            continue;
+        int p = (int)((e->key - 1) >> 32), q = (int)(uint32_t)(e->key - 1);
+        double a[3], b[3];
+        for (int k = 0; k < 3; k++) {
+            a[k] = (double)points[p][k] - x[k];
+            b[k] = (double)points[q][k] - x[k];
+        }
+        add_edge(s, a, b, n, e->value);
+    }
+    h[0][0] = s[XX], h[1][1] = s[YY], h[2][2] = s[ZZ];
+    h[0][1] = h[1][0] = s[XY];
+    h[0][2] = h[2][0] = s[XZ];
+    h[1][2] = h[2][1] = s[YZ];
 }
 
 bool icg_hessian_ellipse(const double h[3][3], const float t[3], const float b[3], float radius[2], float axis[3])

@@ -77,9 +77,11 @@ float icg_ambient_level_accuracy(const icg_ambient_options *opt, int level);
 typedef struct icg_cache icg_cache;
 
 /* Counters of one bounce level. A hit is a lookup answered by interpolation,
- * a miss one that had to compute a new record. */
+ * a miss one that had to compute a new record; `visited` counts the records
+ * the lookups read in the octree, `used` those they interpolated from (so
+ * visited / used is what the index costs for each record it finds). */
 typedef struct {
-    uint64_t hits, misses;
+    uint64_t hits, misses, visited, used;
 } icg_level_stats;
 
 /* Creates an empty cache for a scene: `lo`, `hi` are its bounds (the octree's

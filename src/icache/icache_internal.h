@@ -23,7 +23,6 @@ typedef struct {
 typedef struct icg_node {
     _Atomic(struct icg_node *) children; /* block of 8, allocated once, or NULL */
     _Atomic uint32_t links;              /* first link of this node (index + 1), 0: none */
-    _Atomic uint32_t count;              /* links of this node, for the split rule */
 } icg_node;
 
 struct icg_cache;
@@ -38,14 +37,13 @@ typedef struct {
     float origin[3];   /* lowest corner of the cube */
     float size;        /* edge of the cube */
     const struct icg_cache *cache; /* where the entries live */
-    _Atomic uint64_t hits, misses;
+    _Atomic uint64_t hits, misses, visited, used;
     _Atomic size_t node_blocks;
     _Atomic(icg_link *) *link_chunks;    /* ICG_MAX_LINK_CHUNKS, allocated on first use */
     _Atomic uint32_t links_reserved;
 } icg_octree;
 
 #define ICG_OCTREE_MAX_DEPTH 24
-#define ICG_OCTREE_SPLIT 8      /* records a leaf holds before it gets children */
 
 icg_status icg_octree_init(icg_octree *t, const struct icg_cache *cache, const float origin[3], float size,
                            icg_error *err);
@@ -101,11 +99,27 @@ icg_status icg_hemisphere_record(int divisions, int supersamples, int level, con
  * at most the value itself across the ellipse. */
 void icg_record_clamp_radius(icg_record *rec, float r_min, float r_max);
 
-/* The irradiance Hessian (hessian.c): adds to h the Hessian at x (normal
- * `normal`) of the irradiance from the flat triangle p0 p1 p2 of radiance
- * `value`. Every triangle of one hemisphere must run the same way round. */
-void icg_hessian_add_triangle(double h[3][3], const float x[3], const float normal[3], const float p0[3],
-                              const float p1[3], const float p2[3], double value);
+/* The irradiance Hessian (hessian.c) at a point x (normal `normal`) of a
+ * mesh of flat triangles, each of one radiance, over points[]: triangles
+ * are added by their vertices' indices, all running the same way round,
+ * then summed. The mesh gathers them by edge, so that an edge two
+ * triangles share is computed once. */
+typedef struct {
+    uint64_t key;  /* (p << 32 | q) + 1 for the edge p < q; 0: empty */
+    double value;  /* the radiances of the triangles that run it p to q, less those that run it q to p */
+} icg_hessian_edge;
+
+typedef struct {
+    icg_hessian_edge *edges; /* open addressing, `capacity` a power of 2 */
+    uint32_t *used;          /* the slots in use, in the order they were filled */
+    size_t capacity, count;
+} icg_hessian_mesh;
+
+icg_status icg_hessian_mesh_init(icg_hessian_mesh *m, size_t triangles, icg_error *err);
+void icg_hessian_mesh_free(icg_hessian_mesh *m);
+void icg_hessian_mesh_triangle(icg_hessian_mesh *m, int p0, int p1, int p2, double value);
+void icg_hessian_mesh_sum(const icg_hessian_mesh *m, const float (*points)[3], const float x[3],
+                          const float normal[3], double h[3][3]);
 /* The ellipse of a Hessian of normalised irradiance (mean 1), in the
  * tangent plane (t, b): radius[0] = (4 / |lambda_max|)^(1/4) along the
  * direction `axis` of the largest curvature, radius[1] across it (INFINITY

@@ -1,13 +1,15 @@
 /* octree.c: records stored by validity radius, lock-free. A record of
- * influence radius r = a*R_i belongs at the depth whose nodes are at least
- * 2r across (at most as deep as that, and no deeper than it needs: a leaf is
- * split only once it holds ICG_OCTREE_SPLIT links), and it is linked into
- * every node of that depth its influence sphere meets: at most two a side,
- * eight in all. A lookup then walks one path from the root to a leaf and
- * reads each node's list once: every record whose sphere holds the point is
- * on that path, and little else is (Radiance's ambient.c instead keeps a
- * record in one node and searches the nodes around the point, which read
- * 30 records for each one in reach).
+ * influence radius r = a*R_i (R_i its longer radius) belongs at the deepest
+ * depth whose nodes are at least 2r across, so from 2r to 4r, and it is
+ * linked into every node of that depth its influence sphere meets: at most
+ * two a side, eight in all. A lookup then walks one path from the root to a
+ * leaf and reads each node's list once: every record whose sphere holds the
+ * point is on that path, and little else is, since every list holds only
+ * records of about the node's size that reach into it (Radiance's ambient.c
+ * instead keeps a record in one node and searches the nodes around the
+ * point). An earlier rule kept records in shallower leaves until a leaf
+ * held 8, which saved nodes but left those records in the lists of the
+ * interior nodes once the leaves split: a lookup read 74 records to use 2.
  * Children, links and lists are published with atomics: readers never lock
  * and never see a half-built node, link or record. */
 #include <math.h>
@@ -22,13 +24,14 @@ icg_status icg_octree_init(icg_octree *t, const struct icg_cache *cache, const f
     memset(t, 0, sizeof *t);
     atomic_init(&t->root.children, NULL);
     atomic_init(&t->root.links, 0);
-    atomic_init(&t->root.count, 0);
     for (int k = 0; k < 3; k++)
         t->origin[k] = origin[k];
     t->size = size;
     t->cache = cache;
     atomic_init(&t->hits, 0);
     atomic_init(&t->misses, 0);
+    atomic_init(&t->visited, 0);
+    atomic_init(&t->used, 0);
     atomic_init(&t->node_blocks, 0);
     atomic_init(&t->links_reserved, 0);
     t->link_chunks = calloc(ICG_MAX_LINK_CHUNKS, sizeof *t->link_chunks);
@@ -153,7 +156,6 @@ static icg_status link_into(icg_octree *t, icg_node *n, uint32_t record, icg_err
         atomic_store_explicit(&l->next, head, memory_order_relaxed);
     while (!atomic_compare_exchange_weak_explicit(&n->links, &head, index + 1, memory_order_release,
                                                   memory_order_relaxed));
-    atomic_fetch_add_explicit(&n->count, 1, memory_order_relaxed);
     return ICG_OK;
 }
 
@@ -184,24 +186,11 @@ icg_status icg_octree_insert(icg_octree *t, uint32_t index, float accuracy, icg_
 {
     const icg_entry *e = icg_cache_entry(t->cache, index);
     float r = accuracy * e->rec.radius[1];
-    /* the depth: down the record's own path while nodes stay at least 2r
-     * across, through nodes already split, to a leaf with room (a full
-     * leaf: one deeper, which splits it) */
-    const icg_node *n = &t->root;
-    float origin[3] = {t->origin[0], t->origin[1], t->origin[2]}, size = t->size;
+    /* the depth: the deepest whose nodes are still at least 2r across */
+    float size = t->size;
     int depth = 0;
     while (depth < ICG_OCTREE_MAX_DEPTH && size * 0.5f >= 2.0f * r) {
-        const icg_node *kids = atomic_load_explicit(&n->children, memory_order_acquire);
-        if (!kids) {
-            if (atomic_load_explicit(&n->count, memory_order_relaxed) >= ICG_OCTREE_SPLIT)
-                depth++;
-            break;
-        }
-        float half = size * 0.5f;
-        int c = child_index(e->rec.pos, origin, half);
-        n = &kids[c];
-        child_origin(origin, half, c, origin);
-        size = half;
+        size *= 0.5f;
         depth++;
     }
     return link_at_depth(t, &t->root, t->origin, t->size, 0, depth, e->rec.pos, r, index, err);

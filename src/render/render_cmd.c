@@ -386,8 +386,12 @@ static void write_cache_stats(FILE *fp, const icg_cache *cache)
     for (int l = 0; l < o->bounces; l++) {
         icg_level_stats ls = icg_cache_level_stats(cache, l);
         uint64_t n = ls.hits + ls.misses;
-        fprintf(fp, "%s{\"level\": %d, \"hits\": %llu, \"misses\": %llu, \"hit_ratio\": %.6f}", l ? ", " : "", l,
-                (unsigned long long)ls.hits, (unsigned long long)ls.misses, n ? (double)ls.hits / (double)n : 0.0);
+        fprintf(fp,
+                "%s{\"level\": %d, \"hits\": %llu, \"misses\": %llu, \"hit_ratio\": %.6f, "
+                "\"visited_per_lookup\": %.3f, \"used_per_lookup\": %.3f}",
+                l ? ", " : "", l, (unsigned long long)ls.hits, (unsigned long long)ls.misses,
+                n ? (double)ls.hits / (double)n : 0.0, n ? (double)ls.visited / (double)n : 0.0,
+                n ? (double)ls.used / (double)n : 0.0);
     }
     fprintf(fp, "]},\n");
 }
