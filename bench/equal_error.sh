@@ -65,12 +65,16 @@ bench_scene() {
     # the reference: -aa 0 (brute force), twice
     local ab
     ab=$(awk '{for (i = 1; i < NF; i++) if ($i == "-ab") print $(i + 1)}' <<<"$amb")
-    [[ -f $base.ref.exr ]] ||
-        "$icgrid" render "${common[@]}" -ab "$ab" -aa 0 --spp "$ref_spp" -o "$base.ref.exr" "${scene[$name]}"
+    [[ -f $base.ref.json ]] ||
+        "$icgrid" render "${common[@]}" -ab "$ab" -aa 0 --spp "$ref_spp" -o "$base.ref.exr" \
+            --stats "$base.ref.json" "${scene[$name]}"
     [[ -f $base.refb.exr ]] ||
         "$icgrid" render "${common[@]}" -ab "$ab" -aa 0 --spp "$ref_spp" --seed 1 -o "$base.refb.exr" "${scene[$name]}"
     local noise
     noise=$(raw_error "$base.refb.exr" "$base.ref.exr")
+    # the picture's size as icgrid made it (the view's aspect may shorten one side): rpict gets it with -pa 0
+    w=$(awk -F'[:,]' '/"width"/ {print $2 + 0}' "$base.ref.json")
+    h=$(awk -F'[:,]' '/"height"/ {print $2 + 0}' "$base.ref.json")
     echo "reference: icgrid -ab $ab -aa 0 --spp $ref_spp, twice; relative RMSE between the two $noise"
     echo
     # rpict, one core

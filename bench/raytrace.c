@@ -1,7 +1,10 @@
 /* bench/raytrace: on one scene, raw Embree throughput for random incoherent
  * rays (rtcIntersect1, and rtcIntersect8 as the renderer's camera packets),
- * and the renderer's effective rays per second in a brute-force render, side
- * by side in one run with the same threads; prints their ratio. */
+ * and the renderer's effective rays per second in a brute-force render and
+ * in a render with the irradiance cache (one that fills it, then the same
+ * frame again from the filled cache, as a pass-2 frame), side by side in one
+ * run with the same threads; prints their ratios to raw Embree, and the
+ * pass-2 frame's speed-up from one thread to all. */
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -13,7 +16,9 @@
 
 #include "base/progress.h"
 #include "base/rng.h"
+#include "icache/icache.h"
 #include "render/render.h"
+#include "scene/scene.h"
 
 typedef struct {
     RTCScene rtc;
@@ -95,6 +100,31 @@ static double raw_throughput(const icg_scene *scene, int threads, long rays, int
     return (double)rays * threads / (icg_now() - t0);
 }
 
+/* One 256 x 256 frame; false on success. */
+static bool render(const icg_scene *scene, const icg_view *view, const icg_render_options *opt,
+                   icg_render_stats *rs, icg_error *err)
+{
+    icg_image img;
+    if (icg_render_frame(scene, view, 256, 256, opt, &img, rs, err)) {
+        fprintf(stderr, "raytrace: %s\n", err->message);
+        return true;
+    }
+    icg_image_free(&img);
+    return false;
+}
+
+/* The render's effective rays per second: every ray it traced over its wall clock. */
+static void report(const char *what, const icg_render_stats *rs, double raw)
+{
+    uint64_t total = rs->camera_rays + rs->shadow_rays + rs->diffuse_rays + rs->specular_rays;
+    double eff = (double)total / rs->seconds;
+    printf("%s: %8.2f Mrays/s, ratio to raw rtcIntersect1 %.2f (%llu rays: %llu camera, %llu shadow, "
+           "%llu diffuse, %llu specular, %.2f s)\n",
+           what, eff / 1e6, eff / raw, (unsigned long long)total, (unsigned long long)rs->camera_rays,
+           (unsigned long long)rs->shadow_rays, (unsigned long long)rs->diffuse_rays,
+           (unsigned long long)rs->specular_rays, rs->seconds);
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 3) {
@@ -129,25 +159,42 @@ int main(int argc, char **argv)
     raw_throughput(scene, threads, rays / 10, 1); /* warm up caches and threads */
     double raw1 = raw_throughput(scene, threads, rays, 1);
     double raw8 = raw_throughput(scene, threads, rays, 8);
-    icg_image img;
     icg_render_stats rs;
-    if (icg_render_frame(scene, &view, 256, 256, &opt, &img, &rs, &err)) {
-        fprintf(stderr, "raytrace: %s\n", err.message);
+    if (render(scene, &view, &opt, &rs, &err))
         return 1;
-    }
-    icg_image_free(&img);
     double raw1b = raw_throughput(scene, threads, rays, 1); /* again, to see the machine's drift */
-    uint64_t total = rs.camera_rays + rs.shadow_rays + rs.diffuse_rays + rs.specular_rays;
-    double eff = (double)total / rs.seconds, raw = 0.5 * (raw1 + raw1b);
+    double raw = 0.5 * (raw1 + raw1b);
     printf("raw Embree rtcIntersect1, random rays : %8.2f Mrays/s (before %.2f, after %.2f)\n", raw / 1e6,
            raw1 / 1e6, raw1b / 1e6);
     printf("raw Embree rtcIntersect8, random rays : %8.2f Mrays/s\n", raw8 / 1e6);
-    printf("renderer, 256x256 -ab 2 --spp 16     : %8.2f Mrays/s (%llu rays: %llu camera, %llu shadow, "
-           "%llu diffuse, %llu specular, %.2f s)\n",
-           eff / 1e6, (unsigned long long)total, (unsigned long long)rs.camera_rays,
-           (unsigned long long)rs.shadow_rays, (unsigned long long)rs.diffuse_rays,
-           (unsigned long long)rs.specular_rays, rs.seconds);
-    printf("ratio renderer / raw rtcIntersect1    : %8.2f\n", eff / raw);
+    report("renderer, 256x256 -ab 2 --spp 16     ", &rs, raw);
+
+    /* the cache: -ab 2 -aa 0.2 -ad 512 -as 128, Radiance's -ar 64 */
+    icg_ambient_options amb;
+    icg_ambient_options_default(&amb);
+    amb.bounces = 2;
+    amb.accuracy = 0.2f;
+    amb.divisions = 512;
+    amb.supersamples = 128;
+    amb.resolution = 64;
+    amb.max_reflections = opt.max_reflections;
+    float lo[3], hi[3];
+    icg_scene_bounds(scene, lo, hi);
+    if (icg_cache_create(&opt.cache, &amb, lo, hi, icg_scene_hash(scene), &err)) {
+        fprintf(stderr, "raytrace: %s\n", err.message);
+        return 1;
+    }
+    icg_render_stats fill, again, one;
+    if (render(scene, &view, &opt, &fill, &err) || render(scene, &view, &opt, &again, &err))
+        return 1;
+    opt.threads = 1;
+    if (render(scene, &view, &opt, &one, &err))
+        return 1;
+    report("cache, filling it (-aa 0.2 -ad 512)  ", &fill, raw);
+    report("cache, the same frame from it        ", &again, raw);
+    printf("records: %zu; the frame from the cache, 1 thread %.2f s, %d threads %.2f s: %.2fx\n",
+           icg_cache_count(opt.cache), one.seconds, threads, again.seconds, one.seconds / again.seconds);
+    icg_cache_free(opt.cache);
     icg_scene_free(scene);
     return 0;
 }

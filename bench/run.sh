@@ -22,6 +22,12 @@ echo
 echo "== bench/merge: icgrid merge of 4 shards of 2.5 x 10^6 records =="
 "$BUILD/bench/merge"
 echo
+echo "== bench/equal_error: icgrid against rpict at equal error, one core each =="
+ICGRID=${ICGRID:-$PWD/bin/icgrid} TOOLS=${TOOLS:-$PWD/$BUILD/tools} BUILD=$BUILD bench/equal_error.sh
+echo
+echo "== bench/breakdown: where a pass-2 frame's time goes (perf) =="
+ICGRID=${ICGRID:-$PWD/bin/icgrid} bench/breakdown.sh
+echo
 echo "== bench/icache: cache vs brute force vs Radiance =="
 ICGRID=${ICGRID:-$PWD/bin/icgrid} TOOLS=${TOOLS:-$PWD/$BUILD/tools} bench/icache.sh
 echo
