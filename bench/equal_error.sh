@@ -3,8 +3,9 @@
 # core each, side by side in one run. For each scene: a converged reference
 # (icgrid brute force, rendered twice with different seeds, so that its own
 # noise can be taken out of every error); rpict at the given settings
-# (rendered at 4x the size and box-filtered down: 16 samples a pixel, as
-# icgrid's --spp 16); and icgrid (-n 1) over a grid of -aa, -ad and --spp.
+# (rendered at 4x and at 2x the size and box-filtered down: 16 and 4
+# samples a pixel, as icgrid's --spp 16 and 4); and icgrid (-n 1) over a
+# grid of -aa, -ad and --spp.
 # Error: relative RMSE of luminance against the reference, visible lights
 # and their neighbours left out (tests/tools/imgcmp --clamp 1). For every
 # rpict point the table names the cheapest icgrid point with no larger
@@ -89,12 +90,13 @@ bench_scene() {
     IFS=$IFS_old
     echo "| renderer | options | seconds (1 core) | rel. RMSE |"
     echo "|---|---|---|---|"
-    local i=0
+    local i=0 scale
     for set in "${sets[@]}"; do
+      for scale in 4 2; do
         local t0 t1 e
         t0=$(now)
         # shellcheck disable=SC2086
-        rpict $viewopts -pa 0 -x $((4 * w)) -y $((4 * h)) -ps 1 $amb $set -lw 0 -lr 8 "$base.oct" |
+        rpict $viewopts -pa 0 -x $((scale * w)) -y $((scale * h)) -ps 1 $amb $set -lw 0 -lr 8 "$base.oct" |
             pfilt -1 -pa 0 -x "$w" -y "$h" >"$base.rp$i.hdr"
         t1=$(now)
         pvalue -h -H -df -o "$base.rp$i.hdr" >"$base.rp$i.raw"
@@ -102,9 +104,10 @@ bench_scene() {
             awk -v n="$noise" '{ e = $8 * $8 - n * n / 2; printf "%.4f\n", (e > 0 ? sqrt(e) : 0) }')
         rp_t+=("$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')")
         rp_e+=("$e")
-        rp_name+=("$amb $set")
-        echo "| rpict | $amb $set -lw 0 (4x size, pfilt) | ${rp_t[-1]} | $e |"
+        rp_name+=("$amb $set (${scale}x)")
+        echo "| rpict | $amb $set -lw 0 (${scale}x size, pfilt) | ${rp_t[-1]} | $e |"
         i=$((i + 1))
+      done
     done
     # icgrid, one core, over the grid
     local ic_t=() ic_e=() ic_name=() aa ad spp

@@ -138,13 +138,16 @@ const icg_ambient_options *icg_cache_options(const icg_cache *c) { return &c->op
 
 float icg_ambient_level_accuracy(const icg_ambient_options *opt, int level)
 {
-    /* Radiance 5+: one accuracy at every level. A deeper level's error
-     * reaches the image damped by the reflectances on the way, so its
-     * records are made larger instead (icg_cache_compute), by 1/sqrt of the
-     * path's weight. Levels stay exact: no record serves another level, so
-     * no bounce is counted twice. */
-    (void)level;
-    return opt->accuracy;
+    /* A deeper level's error reaches the image through the hemisphere
+     * average of every record above it, which sees many of its records,
+     * and damped by the reflectances on the way, so it may be coarser.
+     * Radiance gets there by letting shallower records serve deeper
+     * lookups, which counts some bounces twice (docs/CACHE.md, "Bounce
+     * levels"); icgrid keeps levels exact and relaxes the deeper ones'
+     * accuracy instead: at the same error, on scenes/checks/indirect.rad at
+     * -aa 0.2 -ad 512, 0.77 s instead of 1.32 s. */
+    float a = opt->accuracy * (float)(1 + level);
+    return a < 0.5f ? a : (opt->accuracy > 0.5f ? opt->accuracy : 0.5f);
 }
 
 float icg_cache_level_accuracy(const icg_cache *c, int level) { return icg_ambient_level_accuracy(&c->opt, level); }
@@ -348,7 +351,7 @@ static void clamp_to_neighbour(void *arg, const icg_record *other)
 /* A new record's radii, after Radiance 5+: the Hessian's, no longer along
  * either axis than the relative gradient allows (1 / |grad Y / Y|: a
  * straight ramp has no curvature but must not be stretched), grown by
- * 1/sqrt(weight) where the path's weight damps the record's error, held
+ * 1/sqrt(weight) where the record's weight damps its error, held
  * back by the neighbours, then limited (icg_record_clamp_radius). */
 static void size_record(const icg_cache *c, int level, float weight, icg_record *rec)
 {
@@ -375,6 +378,19 @@ static void size_record(const icg_cache *c, int level, float weight, icg_record 
     icg_record_clamp_radius(rec, c->r_min, c->r_max);
 }
 
+/* The weight a record is made with, as Radiance's makeambient: 0.5 (its
+ * assumed average reflectance) to the power of the level, or 1.25 x the
+ * path's own weight where that is below a tenth of it. Not the path weight
+ * itself: records serve many paths, and their error is damped by the
+ * average reflectance on the way, not by the one path that made them. */
+static float record_weight(int level, float path_weight)
+{
+    float w = 1;
+    for (int l = 0; l < level; l++)
+        w *= 0.5f;
+    return path_weight < 0.1f * w ? 1.25f * path_weight : w;
+}
+
 icg_status icg_cache_compute(icg_cache *c, int level, const float pos[3], const float normal[3], float weight,
                              icg_trace_fn trace, void *user, icg_rng *rng, float irradiance[3], icg_error *err)
 {
@@ -384,6 +400,7 @@ icg_status icg_cache_compute(icg_cache *c, int level, const float pos[3], const 
     icg_record rec;
     if (!(weight > 0) || weight > 1)
         weight = 1;
+    weight = record_weight(level, weight);
     int divisions = (int)(c->opt.divisions * weight + 0.5);
     if (divisions < ICG_MIN_DIVISIONS)
         divisions = c->opt.divisions < ICG_MIN_DIVISIONS ? c->opt.divisions : ICG_MIN_DIVISIONS;

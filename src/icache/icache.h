@@ -67,9 +67,8 @@ bool icg_ambient_options_differ(const icg_ambient_options *a, const icg_ambient_
  * in `why` ("-ab 2147483647 is not in 1..100"). */
 bool icg_ambient_options_valid(const icg_ambient_options *opt, char *why, size_t size);
 
-/* The accuracy of a bounce level. Radiance 5+'s meaning: -aa at every
- * level (deeper records are larger instead, by 1/sqrt of their path
- * weight, icg_cache_compute). */
+/* The accuracy of a bounce level: -aa at level 0, (1 + level) x -aa deeper,
+ * at most 0.5 (or -aa itself when that is larger). */
 float icg_ambient_level_accuracy(const icg_ambient_options *opt, int level);
 
 /* ---- the cache ---- */
@@ -111,12 +110,14 @@ typedef void (*icg_trace_fn)(void *user, const float org[3], const float dir[3],
                              float *distance);
 
 /* Computes a new record at (pos, normal) by stratified hemisphere sampling,
- * clamps its radius, inserts it, and returns its irradiance. `weight` is the
- * path's weight at the point (1 for camera rays, times the diffuse
- * reflectance at every bounce before): as in Radiance, a record takes
- * -ad x weight divisions (at least ICG_MIN_DIVISIONS) and -as x weight
- * super-samples, since its error is damped by that weight in the image.
- * `rng` jitters the samples. Thread-safe. */
+ * sizes it, inserts it, and returns its irradiance. `weight` is the path's
+ * weight at the point (1 for camera rays, times the diffuse reflectance at
+ * every bounce before). As in Radiance, the record is made with the weight
+ * 0.5^level (or 1.25 x the path's where that is below a tenth of it): it
+ * takes -ad x that divisions (at least ICG_MIN_DIVISIONS) and -as x that
+ * super-samples, and its radii grow by 1/sqrt of it, since its error is
+ * damped by about that much in the image. `rng` jitters the samples.
+ * Thread-safe. */
 #define ICG_MIN_DIVISIONS 32
 icg_status icg_cache_compute(icg_cache *cache, int level, const float pos[3], const float normal[3],
                              float weight, icg_trace_fn trace, void *user, icg_rng *rng,

@@ -37,7 +37,7 @@ static int remove_dir(void **state)
 
 static const float LO[3] = {-1, -1, -1}, HI[3] = {9, 9, 9};
 
-/* -ab 2 -aa 0.2: a/2 is 0.1 at every level */
+/* -ab 2 -aa 0.2: a/2 is 0.1 at level 0 and 0.2 at level 1 */
 static icg_ambient_options test_options(void)
 {
     icg_ambient_options o;
@@ -151,13 +151,12 @@ static void identical_records_of_several_shards_leave_one(void **state)
     assert_true(icg_merge_redundant(&one, &one, 1e-6f));
 }
 
-static void the_limit_is_half_the_accuracy_both_ways_in_the_ellipses(void **state)
+static void the_limit_is_half_the_level_accuracy_both_ways_in_the_ellipses(void **state)
 {
     (void)state;
-    /* -aa 0.2 at every level: a/2 = 0.1. Distance 0.15 R apart: both stay;
-     * 0.05 R: one goes */
+    /* distance 0.15 R: above a/2 = 0.1 at level 0, below 0.2 at level 1 */
     icg_record r0[2] = {rec_at(1, 1, 0, 0.1f, 0), rec_at(1.015f, 1, 0, 0.1f, 0)};
-    icg_record r1[2] = {rec_at(1, 1, 0, 0.1f, 1), rec_at(1.005f, 1, 0, 0.1f, 1)};
+    icg_record r1[2] = {rec_at(1, 1, 0, 0.1f, 1), rec_at(1.015f, 1, 0, 0.1f, 1)};
     uint32_t sh[2] = {0, 1};
     assert_int_equal(merge_n(r0, sh, 2), 2);
     assert_int_equal(merge_n(r1, sh, 2), 1);
@@ -170,7 +169,8 @@ static void the_limit_is_half_the_accuracy_both_ways_in_the_ellipses(void **stat
     f[0].radius[1] = f[1].radius[1] = 0.2f;
     assert_int_equal(merge_n(f, sh, 2), 2);
     /* the normals count too: same place, 30 degrees apart is beyond half
-     * of a lookup's 10 degrees + a radians; 5 degrees is within */
+     * of a lookup's 10 degrees + a radians (at level 1, a = 0.4); 5 degrees
+     * is within */
     icg_record t[2] = {rec_at(1, 1, 0, 0.1f, 1), rec_at(1, 1, 0, 0.1f, 1)};
     t[1].normal[0] = 0.5f;
     t[1].normal[2] = sqrtf(0.75f);
@@ -498,7 +498,7 @@ int main(void)
         cmocka_unit_test(records_of_different_levels_are_never_pruned),
         cmocka_unit_test(a_small_record_near_a_big_one_is_kept),
         cmocka_unit_test(identical_records_of_several_shards_leave_one),
-        cmocka_unit_test(the_limit_is_half_the_accuracy_both_ways_in_the_ellipses),
+        cmocka_unit_test(the_limit_is_half_the_level_accuracy_both_ways_in_the_ellipses),
         cmocka_unit_test(only_a_kept_record_prunes),
         cmocka_unit_test(a_dense_cluster_is_searched_whole),
         cmocka_unit_test(the_merged_file_is_the_same_for_every_order_of_three_shards),
