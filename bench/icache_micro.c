@@ -116,7 +116,7 @@ int main(void)
     printf("inserts/s, %d threads    : %.3g\n", threads, insn);
     printf("lookups/s, 1 thread     : %.3g (%.1f%% hits)\n", look1, 100.0 * hits1 / LOOKUPS);
     printf("lookups/s, %d threads    : %.3g (%.1f%% hits)\n", threads, lookn, 100.0 * hitsn / LOOKUPS);
-    printf("bytes/record (all)      : %.1f (goal: at most 128; a record is linked into up to 8 nodes)\n", (double)bytes / RECORDS);
+    printf("bytes/record (all)      : %.1f (goal: at most 128; a record is linked into up to 27 nodes)\n", (double)bytes / RECORDS);
     printf("peak memory (process)   : %.1f MiB (two caches of 10^6 records)\n", ru.ru_maxrss / 1024.0);
     icg_cache_free(one);
     icg_cache_free(many);

@@ -262,13 +262,12 @@ typedef struct {
     const float *pos, *normal;
     float accuracy;
     double weight_sum, sum[3];
-    uint64_t visited, used;
+    uint64_t used;
 } lookup_ctx;
 
 static void weigh(void *arg, const icg_record *rec)
 {
     lookup_ctx *l = arg;
-    l->visited++;
     /* most visited records are simply too far: reject them before the square roots */
     float dx = l->pos[0] - rec->pos[0], dy = l->pos[1] - rec->pos[1], dz = l->pos[2] - rec->pos[2];
     float reach = l->accuracy * rec->radius[1];
@@ -290,9 +289,8 @@ static void weigh(void *arg, const icg_record *rec)
 static bool interpolate(icg_cache *c, int level, const float pos[3], const float normal[3], float irradiance[3],
                         icg_level_stats *counts)
 {
-    lookup_ctx l = {pos, normal, icg_cache_level_accuracy(c, level), 0, {0, 0, 0}, 0, 0};
-    icg_octree_visit(&c->levels[level], pos, weigh, &l);
-    counts->visited += l.visited;
+    lookup_ctx l = {pos, normal, icg_cache_level_accuracy(c, level), 0, {0, 0, 0}, 0};
+    counts->visited += icg_octree_visit(&c->levels[level], pos, weigh, &l);
     counts->used += l.used;
     bool hit = l.weight_sum > 0;
     hit ? counts->hits++ : counts->misses++;

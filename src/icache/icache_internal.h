@@ -13,7 +13,7 @@ typedef struct icg_entry {
 } icg_entry;
 
 /* One record in one node's list: a record is linked into every node of its
- * depth that its influence sphere meets (at most 8), so a lookup reads only
+ * depth that its influence sphere meets (at most 27), so a lookup reads only
  * the nodes on its own path, and they hold little besides what is in reach. */
 typedef struct {
     uint32_t record;                     /* slot index in the cache's chunks */
@@ -29,7 +29,7 @@ struct icg_cache;
 
 #define ICG_LINK_CHUNK_BITS 14
 #define ICG_LINK_CHUNK_SIZE (1u << ICG_LINK_CHUNK_BITS)
-#define ICG_MAX_LINK_CHUNKS (1u << 17)   /* 2^31 links: 8 for every record the cache can hold */
+#define ICG_MAX_LINK_CHUNKS (1u << 17)   /* 2^31 links */
 
 /* One octree over the scene's bounding cube, for one bounce level. */
 typedef struct {
@@ -48,16 +48,17 @@ typedef struct {
 icg_status icg_octree_init(icg_octree *t, const struct icg_cache *cache, const float origin[3], float size,
                            icg_error *err);
 void icg_octree_destroy(icg_octree *t);
-/* Links entry `index` into the nodes that its influence sphere (accuracy x R
- * around P) meets, at the depth that matches its size (lock-free). */
+/* Links entry `index` into the nodes that its influence sphere (accuracy x
+ * its longer radius, around P) meets, at the depth that matches its size
+ * (lock-free). */
 icg_status icg_octree_insert(icg_octree *t, uint32_t index, float accuracy, icg_error *err);
 /* Bytes the octree holds besides the records. */
 size_t icg_octree_memory(const icg_octree *t);
 
 /* Calls visit(ctx, rec) once for every record whose influence sphere may
- * contain pos: all that can be usable, and a few more. */
+ * contain pos: all that can be usable, and a few more. Returns how many. */
 typedef void (*icg_octree_visit_fn)(void *ctx, const icg_record *rec);
-void icg_octree_visit(const icg_octree *t, const float pos[3], icg_octree_visit_fn visit, void *ctx);
+size_t icg_octree_visit(const icg_octree *t, const float pos[3], icg_octree_visit_fn visit, void *ctx);
 /* Calls visit for every record whose influence comes within `margin` of pos
  * (some more than once). */
 void icg_octree_visit_within(const icg_octree *t, const float pos[3], float margin, icg_octree_visit_fn visit,

@@ -1,15 +1,21 @@
 /* octree.c: records stored by validity radius, lock-free. A record of
  * influence radius r = a*R_i (R_i its longer radius) belongs at the deepest
- * depth whose nodes are at least 2r across, so from 2r to 4r, and it is
- * linked into every node of that depth its influence sphere meets: at most
- * two a side, eight in all. A lookup then walks one path from the root to a
- * leaf and reads each node's list once: every record whose sphere holds the
- * point is on that path, and little else is, since every list holds only
- * records of about the node's size that reach into it (Radiance's ambient.c
- * instead keeps a record in one node and searches the nodes around the
- * point). An earlier rule kept records in shallower leaves until a leaf
- * held 8, which saved nodes but left those records in the lists of the
- * interior nodes once the leaves split: a lookup read 74 records to use 2.
+ * depth whose nodes are at least r across, so from r to 2r, and it is linked
+ * into every node of that depth its influence sphere meets: at most three a
+ * side. A lookup then walks one path from the root to a leaf and reads each
+ * node's list once: every record whose sphere holds the point is on that
+ * path, and little else is, since every list holds only records of about the
+ * node's size that reach into it (Radiance's ambient.c instead keeps a
+ * record in one node and searches the nodes around the point). Measured on
+ * scenes/checks/indirect.rad, -aa 0.2 -ad 512, one thread: nodes of 2r to
+ * 4r read 12 records a lookup to use 1.5 at level 0 and 30 to use 1.9 at
+ * level 1; nodes of r to 2r read 5.9 and 12, and the render took 0.74 s
+ * instead of 0.78 s, its cache 3.5 MB instead of 3.3. Links that held their
+ * record's sphere, so that records out of reach were passed unread, gained
+ * 1% more for 15% more memory, and were dropped. An earlier rule kept records in shallower
+ * leaves until a leaf held 8, which saved nodes but left those records in
+ * the lists of the interior nodes once the leaves split: a lookup read 74
+ * records to use 2.
  * Children, links and lists are published with atomics: readers never lock
  * and never see a half-built node, link or record. */
 #include <math.h>
@@ -186,34 +192,38 @@ icg_status icg_octree_insert(icg_octree *t, uint32_t index, float accuracy, icg_
 {
     const icg_entry *e = icg_cache_entry(t->cache, index);
     float r = accuracy * e->rec.radius[1];
-    /* the depth: the deepest whose nodes are still at least 2r across */
+    /* the depth: the deepest whose nodes are still at least r across */
     float size = t->size;
     int depth = 0;
-    while (depth < ICG_OCTREE_MAX_DEPTH && size * 0.5f >= 2.0f * r) {
+    while (depth < ICG_OCTREE_MAX_DEPTH && size * 0.5f >= r) {
         size *= 0.5f;
         depth++;
     }
     return link_at_depth(t, &t->root, t->origin, t->size, 0, depth, e->rec.pos, r, index, err);
 }
 
-static void visit_list(const icg_octree *t, const icg_node *n, icg_octree_visit_fn visit, void *ctx)
+/* Visits every record of n's list; returns how many. */
+static size_t visit_list(const icg_octree *t, const icg_node *n, icg_octree_visit_fn visit, void *ctx)
 {
-    for (uint32_t i = atomic_load_explicit(&n->links, memory_order_acquire); i;) {
+    size_t read = 0;
+    for (uint32_t i = atomic_load_explicit(&n->links, memory_order_acquire); i; read++) {
         const icg_link *l = link_at(t, i - 1);
         visit(ctx, &icg_cache_entry(t->cache, l->record)->rec);
         i = atomic_load_explicit(&l->next, memory_order_acquire);
     }
+    return read;
 }
 
-void icg_octree_visit(const icg_octree *t, const float pos[3], icg_octree_visit_fn visit, void *ctx)
+size_t icg_octree_visit(const icg_octree *t, const float pos[3], icg_octree_visit_fn visit, void *ctx)
 {
     const icg_node *n = &t->root;
     float origin[3] = {t->origin[0], t->origin[1], t->origin[2]}, size = t->size;
     for (int k = 0; k < 3; k++)
         if (!(pos[k] >= origin[k] && pos[k] <= origin[k] + size))
-            return; /* outside the cube: no record's influence reaches it but through its faces */
+            return 0; /* outside the cube: no record's influence reaches it but through its faces */
+    size_t read = 0;
     for (int depth = 0; n; depth++) {
-        visit_list(t, n, visit, ctx);
+        read += visit_list(t, n, visit, ctx);
         const icg_node *kids = atomic_load_explicit(&n->children, memory_order_acquire);
         if (!kids || depth >= ICG_OCTREE_MAX_DEPTH)
             break;
@@ -223,6 +233,7 @@ void icg_octree_visit(const icg_octree *t, const float pos[3], icg_octree_visit_
         child_origin(origin, half, c, origin);
         size = half;
     }
+    return read;
 }
 
 static void visit_near(const icg_octree *t, const icg_node *n, const float origin[3], float size, const float p[3],

@@ -340,6 +340,7 @@ static void octree_finds_the_same_usable_records_as_an_exhaustive_search(void **
         r.normal[0] = 0.3f * (icg_rng_float(&rng) - 0.5f);
         float l = sqrtf(r.normal[0] * r.normal[0] + 1);
         r.normal[0] /= l, r.normal[2] /= l;
+        icg_record_make_round(&r, r.radius[0]); /* an axis in the tilted tangent plane */
         assert_int_equal(icg_cache_insert(c, &r, &err), ICG_OK);
     }
     const icg_record **tree = malloc(sizeof *tree * count), **all = malloc(sizeof *all * count);
