@@ -6,17 +6,18 @@
 # (traversal and intersection), cache lookups (octree walk, weights,
 # extrapolation), record creation (hemisphere bookkeeping, gradients, the
 # Hessian, sizing, insertion; the rays a record traces count where they are
-# spent), and shading (everything else: materials, patterns, direct light,
-# the film). Skipped, saying so, where perf cannot record.
+# spent), direct light (light pieces, their geometry and shadow rays'
+# bookkeeping) and shading (everything else: materials, patterns, the film,
+# the process). Skipped, saying so, where perf cannot record.
 #
 # usage: bench/breakdown.sh [OUTDIR]           (make bench runs it)
-# env: BREAKDOWN_SCENES ("indirect doorway corridor"), BREAKDOWN_SIZE (160)
+# env: BREAKDOWN_SCENES ("indirect doorway corridor"), BREAKDOWN_SIZE (320)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 icgrid=${ICGRID:-$PWD/bin/icgrid}
 out=${1:-$(mktemp -d)}
 mkdir -p "$out"
-width=${BREAKDOWN_SIZE:-160}
+width=${BREAKDOWN_SIZE:-320}
 height=$((width * 3 / 4))
 
 if ! command -v perf >/dev/null || ! perf record -o "$out/probe.data" -q true >/dev/null 2>&1; then
@@ -35,8 +36,8 @@ frame[corridor]=4 ambient[corridor]="-ab 2 -aa .2 -ad 512 -as 128 -ar 64"
 
 echo "## bench/breakdown ($(date -u +%Y-%m-%d), $(nproc) cores): a pass-2 frame, ${width}x$height, one thread"
 echo
-echo "| scene | frame s | records made | Embree | cache lookups | record creation | shading | lookups visit / use |"
-echo "|---|---|---|---|---|---|---|---|"
+echo "| scene | frame s | records made | Embree | cache lookups | record creation | direct light | shading | records a lookup reads / uses, by level |"
+echo "|---|---|---|---|---|---|---|---|---|"
 for name in ${BREAKDOWN_SCENES:-indirect doorway corridor}; do
     base=$out/$name
     common=(-vf "${walk[$name]}" -x "$width" -y "$height" -q ${ambient[$name]})
@@ -52,6 +53,7 @@ for name in ${BREAKDOWN_SCENES:-indirect doorway corridor}; do
             if (dso ~ /embree/) embree += share
             else if (sym ~ /^(icg_octree_visit|visit_list|weigh|interpolate|icg_record_weight|icg_record_distance|icg_record_extrapolate|icg_cache_lookup|icg_cache_irradiance|add_level_stats)$/) lookup += share
             else if (sym ~ /^(icg_hemisphere_record|sample_cell|supersample|gradients|ellipse|add_triangle|add_edge|find_edge|icg_hessian_|size_record|clamp_to_neighbour|visit_near|icg_octree_visit_within|icg_cache_compute|icg_cache_insert|icg_octree_insert|link_|new_link|new_entry|chunk_for|icg_record_clamp_radius|__ieee754_acos)/) create += share
+            else if (sym ~ /light|piece|shadow|direct|source|jitter|coarse|corners|probe|tint|extinguish|occluded|towards_area|projected_solid/) direct += share
             else shade += share
         }
         END {
@@ -65,7 +67,7 @@ for name in ${BREAKDOWN_SCENES:-indirect doorway corridor}; do
                     for (i = 2; i <= n; i++) { u = u sep (parts[i] + 0); sep = ", " }
                 }
             }
-            printf "| %s | %.2f | %s | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %s / %s |\n", name, t, rec, embree, lookup, create, shade, v, u
+            printf "| %s | %.2f | %s | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %s / %s |\n", name, t, rec, embree, lookup, create, direct, shade, v, u
         }'
 done
 echo
