@@ -28,6 +28,9 @@ echo
 echo "== bench/breakdown: where a pass-2 frame's time goes (perf) =="
 ICGRID=${ICGRID:-$PWD/bin/icgrid} bench/breakdown.sh
 echo
+echo "== bench/growth: makespan against the walk's length, both modes =="
+ICGRID=${ICGRID:-$PWD/bin/icgrid} bench/growth.sh
+echo
 echo "== bench/icache: cache vs brute force vs Radiance =="
 ICGRID=${ICGRID:-$PWD/bin/icgrid} TOOLS=${TOOLS:-$PWD/$BUILD/tools} bench/icache.sh
 echo
