@@ -3,12 +3,16 @@
  * mutually (icg_merge_redundant). Mutual coverage implies |P_q - P_r| <
  * a/2 x R_r (R_r its longer radius), so one FLANN radius search around each record, in a k-d tree of
  * its level's positions, finds every candidate; the criterion itself is then
- * checked exactly. */
+ * checked exactly. The searches run on every core. */
+#define _GNU_SOURCE /* sched_getaffinity, CPU_COUNT */
 #include <float.h>
 #include <math.h>
 #include <limits.h>
+#include <pthread.h>
+#include <sched.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <flann/flann.h>
 
@@ -75,67 +79,176 @@ static struct FLANNParameters search_parameters(void)
     return p;
 }
 
-/* One level: records [0, n) in canonical order, at least two shards. */
-static icg_status prune_level(const icg_record *rec, const uint32_t *shard, size_t n, float accuracy,
-                              unsigned char *keep, icg_progress *progress, icg_error *err)
+/* Phase 1 of a level, one thread's share: for every record of [begin, end),
+ * the earlier records of other shards that cover it (icg_merge_redundant),
+ * whether or not they will be kept; that is decided in order afterwards. */
+typedef struct {
+    const icg_record *rec;
+    const uint32_t *shard;
+    const float *pos;
+    flann_index_t index;
+    size_t begin, end;
+    float accuracy;
+    uint32_t *covers;     /* covers[i]: how many earlier records cover record i */
+    uint32_t *cover;      /* the covering records, record by record, in order */
+    size_t cover_count, cover_capacity;
+    icg_progress *progress;
+    bool draws;           /* the first thread draws the progress bar */
+    icg_status status;
+    icg_error err;
+} search_job;
+
+static bool add_cover(search_job *j, uint32_t q)
 {
-    if (n > INT_MAX)
-        return icg_error_set(err, ICG_ERR_NOMEM, "%zu records at one level, more than a FLANN index takes", n);
-    float *pos = malloc(3 * n * sizeof *pos);
-    if (!pos)
-        return icg_error_set(err, ICG_ERR_NOMEM, "out of memory for %zu positions", n);
-    for (size_t i = 0; i < n; i++)
-        memcpy(&pos[3 * i], rec[i].pos, sizeof rec[i].pos);
-    struct FLANNParameters params = search_parameters();
-    float speedup = 0;
-    flann_index_t index = flann_build_index_float(pos, (int)n, 3, &speedup, &params);
-    if (!index) {
-        free(pos);
-        return icg_error_set(err, ICG_ERR_LIB, "FLANN could not build an index of %zu positions", n);
+    if (j->cover_count == j->cover_capacity) {
+        size_t capacity = j->cover_capacity ? 2 * j->cover_capacity : 1024;
+        uint32_t *grown = realloc(j->cover, capacity * sizeof *grown);
+        if (!grown)
+            return false;
+        j->cover = grown;
+        j->cover_capacity = capacity;
     }
+    j->cover[j->cover_count++] = q;
+    return true;
+}
+
+static void *search_range(void *arg)
+{
+    search_job *j = arg;
+    struct FLANNParameters params = search_parameters();
     neighbours nb = {0, NULL, NULL};
-    icg_status st = grow(&nb, err);
-    const float half = 0.5f * accuracy;
-    for (size_t i = 0; i < n && !st; i++) {
-        float reach = half * rec[i].radius[1];
+    icg_status st = grow(&nb, &j->err);
+    const float half = 0.5f * j->accuracy;
+    size_t since = 0; /* records since the last progress report */
+    for (size_t i = j->begin; i < j->end && !st; i++) {
+        float reach = half * j->rec[i].radius[1];
         /* never 0: identical positions must still be found */
         float radius2 = reach * reach * SEARCH_SLACK;
         if (!(radius2 >= FLT_MIN))
             radius2 = FLT_MIN;
         int m;
         for (;;) {
-            m = flann_radius_search_float(index, &pos[3 * i], nb.found, nb.dist, nb.capacity, radius2, &params);
+            m = flann_radius_search_float(j->index, (float *)&j->pos[3 * i], nb.found, nb.dist, nb.capacity,
+                                          radius2, &params);
             if (m < 0) {
-                st = icg_error_set(err, ICG_ERR_LIB, "FLANN radius search failed at record %zu of level %u", i,
-                                   (unsigned)rec[i].level);
+                st = icg_error_set(&j->err, ICG_ERR_LIB, "FLANN radius search failed at record %zu of level %u", i,
+                                   (unsigned)j->rec[i].level);
                 break;
             }
-            if (m < nb.capacity || (st = grow(&nb, err)) != ICG_OK)
+            if (m < nb.capacity || (st = grow(&nb, &j->err)) != ICG_OK)
                 break;
         }
         if (st)
             break;
-        for (int k = 0; k < m; k++) {
+        uint32_t covers = 0;
+        for (int k = 0; k < m && !st; k++) {
             size_t q = (size_t)nb.found[k];
-            /* only earlier records decided to stay, of another shard */
-            if (q >= i || !keep[q] || shard[q] == shard[i])
+            /* only earlier records, of another shard */
+            if (q >= i || j->shard[q] == j->shard[i] || !icg_merge_redundant(&j->rec[i], &j->rec[q], j->accuracy))
                 continue;
-            if (icg_merge_redundant(&rec[i], &rec[q], accuracy)) {
-                keep[i] = 0;
-                break;
-            }
+            if (!add_cover(j, (uint32_t)q))
+                st = icg_error_set(&j->err, ICG_ERR_NOMEM, "out of memory for the records that cover others");
+            covers++;
         }
-        if (progress && (i & 4095) == 4095) {
-            icg_progress_add(progress, 4096);
-            icg_progress_draw(progress);
+        j->covers[i] = covers;
+        if (j->progress && ++since == 4096) {
+            icg_progress_add(j->progress, since);
+            since = 0;
+            if (j->draws)
+                icg_progress_draw(j->progress);
         }
     }
-    if (progress && !st)
-        icg_progress_add(progress, n & 4095);
+    if (j->progress && !st)
+        icg_progress_add(j->progress, since);
     free(nb.found);
     free(nb.dist);
+    j->status = st;
+    return NULL;
+}
+
+/* Threads for n records: every core this process may run on (its affinity:
+ * what taskset or a batch system's cpuset gives it), but no thread with
+ * fewer than 4096 records. */
+static int search_threads(size_t n)
+{
+    cpu_set_t set;
+    long cores = sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) : sysconf(_SC_NPROCESSORS_ONLN);
+    size_t t = cores < 1 ? 1 : cores > 64 ? 64 : (size_t)cores;
+    if (t > n / 4096 + 1)
+        t = n / 4096 + 1;
+    return (int)t;
+}
+
+/* One level: records [0, n) in canonical order, at least two shards. The
+ * radius searches and the criterion run on every core (phase 1); a record
+ * is then pruned, in order, when one of its covering records was kept
+ * (phase 2), which is what deciding record by record in order gives, so the
+ * output does not depend on the threads. */
+static icg_status prune_level(const icg_record *rec, const uint32_t *shard, size_t n, float accuracy,
+                              unsigned char *keep, icg_progress *progress, icg_error *err)
+{
+    if (n > INT_MAX)
+        return icg_error_set(err, ICG_ERR_NOMEM, "%zu records at one level, more than a FLANN index takes", n);
+    float *pos = malloc(3 * n * sizeof *pos);
+    uint32_t *covers = malloc(n * sizeof *covers);
+    if (!pos || !covers) {
+        free(pos);
+        free(covers);
+        return icg_error_set(err, ICG_ERR_NOMEM, "out of memory for %zu positions", n);
+    }
+    for (size_t i = 0; i < n; i++)
+        memcpy(&pos[3 * i], rec[i].pos, sizeof rec[i].pos);
+    struct FLANNParameters params = search_parameters();
+    /* FLANN's C API sets its global log level from the parameters in every
+     * call: set here, once, before the threads start, every search then
+     * writes the value it already has */
+    flann_log_verbosity(FLANN_LOG_NONE);
+    float speedup = 0;
+    flann_index_t index = flann_build_index_float(pos, (int)n, 3, &speedup, &params);
+    if (!index) {
+        free(pos);
+        free(covers);
+        return icg_error_set(err, ICG_ERR_LIB, "FLANN could not build an index of %zu positions", n);
+    }
+    int threads = search_threads(n);
+    search_job jobs[64];
+    pthread_t tids[64];
+    int started = 0;
+    icg_status st = ICG_OK;
+    for (int t = 0; t < threads; t++) {
+        jobs[t] = (search_job){rec, shard, pos, index, n * (size_t)t / (size_t)threads,
+                               n * (size_t)(t + 1) / (size_t)threads, accuracy, covers, NULL, 0, 0, progress,
+                               t == 0, ICG_OK, {0}};
+    }
+    for (int t = 1; t < threads; t++, started++)
+        if (pthread_create(&tids[t], NULL, search_range, &jobs[t])) {
+            st = icg_error_set(err, ICG_ERR_NOMEM, "cannot start a search thread");
+            break;
+        }
+    if (!st)
+        search_range(&jobs[0]);
+    for (int t = 1; t <= started; t++)
+        pthread_join(tids[t], NULL);
+    for (int t = 0; t < threads && !st; t++)
+        if (jobs[t].status) {
+            *err = jobs[t].err;
+            st = jobs[t].status;
+        }
+    /* phase 2: in order; every covering record is earlier, so decided */
+    for (int t = 0; t < threads && !st; t++) {
+        const uint32_t *c = jobs[t].cover;
+        for (size_t i = jobs[t].begin; i < jobs[t].end; c += covers[i], i++)
+            for (uint32_t k = 0; k < covers[i]; k++)
+                if (keep[c[k]]) {
+                    keep[i] = 0;
+                    break;
+                }
+    }
+    for (int t = 0; t < threads; t++)
+        free(jobs[t].cover);
     flann_free_index_float(index, &params);
     free(pos);
+    free(covers);
     return st;
 }
 
