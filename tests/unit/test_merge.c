@@ -20,6 +20,7 @@
 #include "scratch_dir.h"
 
 #include "merge/merge.h"
+#include "merge/merge_internal.h"
 
 #define SCENE_HASH 0x0123456789abcdefULL
 
@@ -178,6 +179,54 @@ static void the_limit_is_half_the_level_accuracy_both_ways_in_the_ellipses(void 
     t[1].normal[0] = sinf(5 * (float)M_PI / 180);
     t[1].normal[2] = cosf(5 * (float)M_PI / 180);
     assert_int_equal(merge_n(t, sh, 2), 1);
+}
+
+/* Enough records for the searches to run on several threads (4096 and
+ * more a thread): the decisions must be those of deciding record by record
+ * in order, which a plain quadratic loop gives here. */
+static void the_threaded_searches_decide_as_the_sequential_rule(void **state)
+{
+    (void)state;
+    enum { N = 16000 };
+    icg_record *recs = malloc(N * sizeof *recs);
+    uint32_t *shard = malloc(N * sizeof *shard);
+    unsigned char *keep = malloc(N), *want = malloc(N);
+    assert_non_null(recs);
+    assert_non_null(shard);
+    assert_non_null(keep);
+    assert_non_null(want);
+    icg_rng rng;
+    icg_rng_seed(&rng, 17, 5);
+    for (int i = 0; i < N; i++) { /* level 0 first, then level 1: prune takes levels in runs */
+        uint32_t level = i < N * 2 / 3 ? 0 : 1;
+        recs[i] = rec_at(0.6f * icg_rng_float(&rng), 0.6f * icg_rng_float(&rng), 0, 0.02f + 0.1f * icg_rng_float(&rng),
+                         level);
+        recs[i].radius[1] = recs[i].radius[0] * (1 + icg_rng_float(&rng));
+        shard[i] = (uint32_t)(icg_rng_float(&rng) * 3);
+    }
+    icg_ambient_options o = test_options();
+    icg_error err;
+    assert_int_equal(icg_merge_prune(&o, recs, shard, N, keep, NULL, &err), ICG_OK);
+    size_t pruned = 0;
+    for (size_t i = 0; i < N; i++) {
+        want[i] = 1;
+        float a = icg_ambient_level_accuracy(&o, (int)recs[i].level);
+        for (size_t q = 0; q < i && want[i]; q++) {
+            float dx = recs[i].pos[0] - recs[q].pos[0], dy = recs[i].pos[1] - recs[q].pos[1];
+            float reach = a * recs[i].radius[1];
+            if (dx * dx + dy * dy > reach * reach || !want[q] || shard[q] == shard[i])
+                continue;
+            if (icg_merge_redundant(&recs[i], &recs[q], a))
+                want[i] = 0;
+        }
+        pruned += !want[i];
+    }
+    assert_true(pruned > N / 20); /* the test prunes something */
+    assert_memory_equal(keep, want, N);
+    free(recs);
+    free(shard);
+    free(keep);
+    free(want);
 }
 
 static void only_a_kept_record_prunes(void **state)
@@ -499,6 +548,7 @@ int main(void)
         cmocka_unit_test(a_small_record_near_a_big_one_is_kept),
         cmocka_unit_test(identical_records_of_several_shards_leave_one),
         cmocka_unit_test(the_limit_is_half_the_level_accuracy_both_ways_in_the_ellipses),
+        cmocka_unit_test(the_threaded_searches_decide_as_the_sequential_rule),
         cmocka_unit_test(only_a_kept_record_prunes),
         cmocka_unit_test(a_dense_cluster_is_searched_whole),
         cmocka_unit_test(the_merged_file_is_the_same_for_every_order_of_three_shards),
