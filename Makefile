@@ -106,8 +106,9 @@ asan: deps
 # The concurrent cache test under ThreadSanitizer (its own tree again).
 tsan: deps
 	$(MAKE) --no-print-directory BUILD=build-tsan OPT="-O1 -g" SAN="-fsanitize=thread" \
-	    build-tsan/tests/test_icache_threads
+	    build-tsan/tests/test_icache_threads build-tsan/tests/test_merge
 	TSAN_OPTIONS=halt_on_error=1 build-tsan/tests/test_icache_threads
+	TSAN_OPTIONS=halt_on_error=1 build-tsan/tests/test_merge
 
 # libFuzzer harnesses (fuzz/, docs/RELIABILITY.md): the library again with
 # clang, coverage and ASan+UBSan in build-fuzz/, each harness linked with
