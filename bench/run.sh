@@ -29,7 +29,14 @@ echo "== bench/breakdown: where a pass-2 frame's time goes (perf) =="
 ICGRID=${ICGRID:-$PWD/bin/icgrid} bench/breakdown.sh
 echo
 echo "== bench/growth: makespan against the walk's length, both modes =="
-ICGRID=${ICGRID:-$PWD/bin/icgrid} bench/growth.sh
+growth=$(mktemp -d)
+ICGRID=${ICGRID:-$PWD/bin/icgrid} bench/growth.sh "$growth"
+echo
+echo "== bench/predict: the makespan on K = 1 to 200 nodes, from the 240-frame runs and the local Slurm cluster =="
+bench/predict.sh "$growth/twopass240" "$growth/singlepass240" "$growth"
+echo
+echo "== bench/triangles: time per frame against triangles, icgrid against oconv + rpict =="
+ICGRID=${ICGRID:-$PWD/bin/icgrid} bench/triangles.sh
 echo
 echo "== bench/icache: cache vs brute force vs Radiance =="
 ICGRID=${ICGRID:-$PWD/bin/icgrid} TOOLS=${TOOLS:-$PWD/$BUILD/tools} bench/icache.sh

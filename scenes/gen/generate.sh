@@ -34,3 +34,5 @@ temple_files="columns.ply walls.ply ceilings.ply paving.ply"
 run temple/generated/full "$temple_files" temple --columns 8 --flutes 24 --facets 8 --segments 96
 # temple_coarse.rad: about 10^5 triangles, for tests
 run temple/generated/coarse "$temple_files" temple --columns 8 --flutes 16 --facets 4 --segments 28
+# temple_tiny.rad: about 10^4 triangles, the low end of bench/triangles.sh
+run temple/generated/tiny "$temple_files" temple --columns 8 --flutes 8 --facets 1 --segments 20

@@ -7,12 +7,12 @@
 # exporter, bench/mesh2obj; OBJ -> .rtm by Radiance's obj2mesh) and a
 # temple.rad with the same lights, materials and geometry. Only what is
 # missing or older than its PLY is made again.
-#   scenes/temple/radiance.sh [full|coarse]      (default full; make scenes first)
+#   scenes/temple/radiance.sh [full|coarse|tiny]      (default full; make scenes first)
 # env: BUILD (the build folder holding bench/mesh2obj, default build)
 set -euo pipefail
 cd "$(dirname "$0")"
 variant=${1:-full}
-case $variant in full | coarse) ;; *) echo "radiance.sh: full or coarse, not '$variant'" >&2 && exit 2 ;; esac
+case $variant in full | coarse | tiny) ;; *) echo "radiance.sh: full, coarse or tiny, not '$variant'" >&2 && exit 2 ;; esac
 mesh2obj=../../${BUILD:-build}/bench/mesh2obj
 [[ -x $mesh2obj ]] || make -C ../.. "${BUILD:-build}/bench/mesh2obj" >/dev/null
 # shellcheck source=tests/radiance/env.sh
