@@ -353,15 +353,11 @@ static void clamp_to_neighbour(void *arg, const icg_record *other)
  * back by the neighbours, then limited (icg_record_clamp_radius). */
 static void size_record(const icg_cache *c, int level, float weight, icg_record *rec)
 {
-    float y = icg_luminance_f(rec->irradiance), across[3];
-    const float *n = rec->normal, *u = rec->axis;
-    across[0] = n[1] * u[2] - n[2] * u[1], across[1] = n[2] * u[0] - n[0] * u[2], across[2] = n[0] * u[1] - n[1] * u[0];
-    const float *g = rec->trans_grad;
-    float slope[2] = {fabsf(g[0] * u[0] + g[1] * u[1] + g[2] * u[2]),
-                      fabsf(g[0] * across[0] + g[1] * across[1] + g[2] * across[2])};
+    float y = icg_luminance_f(rec->irradiance), g[2];
+    icg_record_tangent_gradient(rec, g);
     for (int k = 0; k < 2; k++)
-        if (y > 0 && rec->radius[k] * slope[k] > y)
-            rec->radius[k] = y / slope[k];
+        if (y > 0 && rec->radius[k] * fabsf(g[k]) > y)
+            rec->radius[k] = y / fabsf(g[k]);
     if (rec->radius[0] > rec->radius[1])
         rec->radius[0] = rec->radius[1];
     float grow = 1.0f / sqrtf(weight);
@@ -383,9 +379,7 @@ static void size_record(const icg_cache *c, int level, float weight, icg_record 
  * average reflectance on the way, not by the one path that made them. */
 static float record_weight(int level, float path_weight)
 {
-    float w = 1;
-    for (int l = 0; l < level; l++)
-        w *= 0.5f;
+    float w = ldexpf(1, -level);
     return path_weight < 0.1f * w ? 1.25f * path_weight : w;
 }
 

@@ -18,7 +18,7 @@ typedef struct {
     float radiance[3];
     float lum;
     float distance;   /* of the first sample of the cell */
-    float hit[3];     /* the first sample's direction */
+    float dir[3];     /* the first sample's direction */
     int samples;
 } cell;
 
@@ -32,7 +32,7 @@ static void to_world(const float t[3], const float b[3], const float n[3], doubl
 /* One jittered sample in cell (j, k) of an M x N stratification. */
 static void sample_cell(const icg_record *rec, const float t[3], const float b[3], int j, int k, int M, int N,
                         icg_rng *rng, icg_trace_fn trace, void *user, float radiance[3], float *distance,
-                        float hit[3])
+                        float first_dir[3])
 {
     double u1 = (j + icg_rng_float(rng)) / M, u2 = (k + icg_rng_float(rng)) / N;
     double sin_t = sqrt(u1), cos_t = sqrt(1 - u1), phi = 2 * PI * u2, d[3];
@@ -44,8 +44,8 @@ static void sample_cell(const icg_record *rec, const float t[3], const float b[3
             radiance[c] = 0;
     if (!(*distance > 0))
         *distance = 1e-6f;
-    if (hit) /* ellipse() places the hit point once all distances are known */
-        memcpy(hit, dir, sizeof dir);
+    if (first_dir) /* ellipse() places the hit point once all distances are known */
+        memcpy(first_dir, dir, sizeof dir);
 }
 
 /* After Radiance's ambsupersamp: extra samples go where the values vary
@@ -201,7 +201,7 @@ static void ellipse(cell *cells, int M, int N, const float pos[3], const float n
         cell *c = &cells[i];
         double d = isfinite(c->distance) ? c->distance : far;
         for (int k = 0; k < 3; k++)
-            points[i][k] = (float)(pos[k] + d * c->hit[k]);
+            points[i][k] = (float)(pos[k] + d * c->dir[k]);
         if (!isfinite(c->distance))
             c->distance = (float)far;
         value[i] = mean > 0 ? (float)(0.99 * c->lum / mean + 0.01) : 1.0f;
@@ -246,7 +246,7 @@ icg_status icg_hemisphere_record(int divisions, int supersamples, int level, con
     for (int j = 0; j < M; j++)
         for (int k = 0; k < N; k++) {
             cell *c = &cells[j * N + k];
-            sample_cell(rec, t, b, j, k, M, N, rng, trace, user, c->radiance, &c->distance, c->hit);
+            sample_cell(rec, t, b, j, k, M, N, rng, trace, user, c->radiance, &c->distance, c->dir);
             c->lum = icg_luminance_f(c->radiance);
             c->samples = 1;
         }

@@ -99,7 +99,10 @@ static icg_hessian_edge *find_edge(icg_hessian_mesh *m, int p, int q)
 
 icg_status icg_hessian_mesh_init(icg_hessian_mesh *m, size_t triangles, icg_error *err)
 {
-    size_t want = 4 * 3 * triangles + 16, cap = 16;
+    /* room for every edge unshared (3 a triangle) and one slot more, so a
+     * probe always ends; a hemisphere's mesh shares nearly every edge, so
+     * the table is about half full */
+    size_t want = 3 * triangles + 1, cap = 16;
     while (cap < want)
         cap *= 2;
     m->capacity = cap;

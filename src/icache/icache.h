@@ -162,6 +162,10 @@ double icg_record_distance(const icg_record *rec, const float pos[3]);
  * used with accuracy a: 10 degrees plus a radians, as Radiance. */
 double icg_record_max_angle(float a);
 
+/* The angle between unit normals as lookups measure it: the chord
+ * sqrt(2 - 2 a.b), as Radiance; pi when they face apart. */
+double icg_normal_angle(const float a[3], const float b[3]);
+
 /* Radiance 5+'s interpolation weight of rec at (pos, normal) with accuracy
  * a: (1 - distance / a) (1 - angle / max angle), a tent that reaches 0 at
  * the ellipse's rim; 0 when the record is unusable (beyond either limit,

@@ -100,6 +100,10 @@ icg_status icg_hemisphere_record(int divisions, int supersamples, int level, con
  * at most the value itself across the ellipse. */
 void icg_record_clamp_radius(icg_record *rec, float r_min, float r_max);
 
+/* The translational gradient along the record's axis ([0]) and across it
+ * ([1], along N x axis). */
+void icg_record_tangent_gradient(const icg_record *rec, float g[2]);
+
 /* The irradiance Hessian (hessian.c) at a point x (normal `normal`) of a
  * mesh of flat triangles, each of one radiance, over points[]: triangles
  * are added by their vertices' indices, all running the same way round,

@@ -12,10 +12,10 @@
  * level 1; nodes of r to 2r read 5.9 and 12, and the render took 0.74 s
  * instead of 0.78 s, its cache 3.5 MB instead of 3.3. Links that held their
  * record's sphere, so that records out of reach were passed unread, gained
- * 1% more for 15% more memory, and were dropped. An earlier rule kept records in shallower
- * leaves until a leaf held 8, which saved nodes but left those records in
- * the lists of the interior nodes once the leaves split: a lookup read 74
- * records to use 2.
+ * 1% more for 15% more memory, and were dropped. An earlier rule kept
+ * records in shallower leaves until a leaf held 8, which saved nodes but
+ * left those records in the lists of the interior nodes once the leaves
+ * split: a lookup read 74 records to use 2.
  * Children, links and lists are published with atomics: readers never lock
  * and never see a half-built node, link or record. */
 #include <math.h>

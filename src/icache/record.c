@@ -17,10 +17,13 @@ static inline void cross3(const float *a, const float *b, float *out)
     out[2] = a[0] * b[1] - a[1] * b[0];
 }
 
+/* The tangent along the longer radius: N x axis. */
+static inline void across_of(const icg_record *rec, float across[3]) { cross3(rec->normal, rec->axis, across); }
+
 double icg_record_distance(const icg_record *rec, const float pos[3])
 {
     float d[3] = {pos[0] - rec->pos[0], pos[1] - rec->pos[1], pos[2] - rec->pos[2]}, across[3];
-    cross3(rec->normal, rec->axis, across);
+    across_of(rec, across);
     double u = dot3(d, rec->axis) / rec->radius[0], v = dot3(d, across) / rec->radius[1];
     double w = dot3(d, rec->normal) / rec->radius[0];
     return sqrt(u * u + v * v + w * w);
@@ -28,13 +31,17 @@ double icg_record_distance(const icg_record *rec, const float pos[3])
 
 double icg_record_max_angle(float a) { return 10.0 * M_PI / 180.0 + a; }
 
+double icg_normal_angle(const float a[3], const float b[3])
+{
+    /* 2 - 2 cos is the squared chord between the normals: the angle, nearly */
+    double c = dot3(a, b);
+    return c >= 1.0 ? 0.0 : c <= 0 ? M_PI : sqrt(2.0 - 2.0 * c);
+}
+
 double icg_record_weight(const icg_record *rec, const float pos[3], const float normal[3], float a)
 {
-    double c = dot3(normal, rec->normal);
-    if (c <= 0) /* facing away: the other side of a thin wall */
-        return 0;
-    /* 2 - 2 cos is the squared chord between the normals: the angle, nearly */
-    double angle = c >= 1.0 ? 0.0 : sqrt(2.0 - 2.0 * c), max_angle = icg_record_max_angle(a);
+    /* beyond the angle, or facing away: the other side of a thin wall */
+    double angle = icg_normal_angle(normal, rec->normal), max_angle = icg_record_max_angle(a);
     if (!(angle < max_angle))
         return 0;
     /* Ward 1988: a record in front of the point (above its tangent plane)
@@ -78,7 +85,7 @@ void icg_record_clamp_radius(icg_record *rec, float r_min, float r_max)
         float t = r[0];
         r[0] = r[1], r[1] = t;
         float across[3];
-        cross3(rec->normal, rec->axis, across);
+        across_of(rec, across);
         memcpy(rec->axis, across, sizeof across);
     }
     if (r[0] < r_min)
@@ -95,15 +102,22 @@ void icg_record_clamp_radius(icg_record *rec, float r_min, float r_max)
      * ellipse (Radiance caps its position gradient the same way), which
      * also keeps a record stretched to R_min from extrapolating a steep
      * gradient over the longer distance */
-    float y = icg_luminance_f(rec->irradiance), across[3];
-    cross3(rec->normal, rec->axis, across);
-    double gu = dot3(rec->trans_grad, rec->axis) * r[0], gv = dot3(rec->trans_grad, across) * r[1];
-    double change2 = gu * gu + gv * gv;
+    float y = icg_luminance_f(rec->irradiance), g[2];
+    icg_record_tangent_gradient(rec, g);
+    double gu = g[0] * r[0], gv = g[1] * r[1], change2 = gu * gu + gv * gv;
     if (y > 0 && change2 > (double)y * y) {
         float s = (float)(y / sqrt(change2));
         for (int k = 0; k < 3; k++)
             rec->trans_grad[k] *= s;
     }
+}
+
+void icg_record_tangent_gradient(const icg_record *rec, float g[2])
+{
+    float across[3];
+    across_of(rec, across);
+    g[0] = dot3(rec->trans_grad, rec->axis);
+    g[1] = dot3(rec->trans_grad, across);
 }
 
 void icg_record_make_round(icg_record *rec, float r)

@@ -1,12 +1,12 @@
 /* prune.c: which merged records are redundant. A record r is pruned when an
  * earlier kept record q of another shard, at the same level, covers it
  * mutually (icg_merge_redundant). Mutual coverage implies |P_q - P_r| <
- * a/2 x R_r (R_r its longer radius), so one FLANN radius search around each record, in a k-d tree of
- * its level's positions, finds every candidate; the criterion itself is then
- * checked exactly. The searches run on every core. */
+ * a/2 x R_r (R_r its longer radius), so one FLANN radius search around
+ * each record, in a k-d tree of its level's positions, finds every
+ * candidate; the criterion itself is then checked exactly. The searches
+ * run on every core. */
 #define _GNU_SOURCE /* sched_getaffinity, CPU_COUNT */
 #include <float.h>
-#include <math.h>
 #include <limits.h>
 #include <pthread.h>
 #include <sched.h>
@@ -35,10 +35,8 @@ bool icg_merge_redundant(const icg_record *r, const icg_record *q, float accurac
      * half the angle a lookup allows: any point either would serve, the
      * other serves nearly as well */
     double half = 0.5 * accuracy;
-    float c = r->normal[0] * q->normal[0] + r->normal[1] * q->normal[1] + r->normal[2] * q->normal[2];
-    double angle = c >= 1 ? 0 : c <= 0 ? M_PI : sqrt(2.0 - 2.0 * c);
-    return angle < 0.5 * icg_record_max_angle(accuracy) && icg_record_distance(q, r->pos) < half &&
-           icg_record_distance(r, q->pos) < half;
+    return icg_normal_angle(r->normal, q->normal) < 0.5 * icg_record_max_angle(accuracy) &&
+           icg_record_distance(q, r->pos) < half && icg_record_distance(r, q->pos) < half;
 }
 
 typedef struct {
