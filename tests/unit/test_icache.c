@@ -196,22 +196,27 @@ static void rotational_gradient_matches_the_analytic_environment(void **state)
     icg_cache_free(c);
 }
 
+/* A record of `divisions` samples at (x, 0, 0), facing +z, under hp. */
+static icg_record under_half_plane(half_plane hp, float x, int divisions, uint64_t seed)
+{
+    icg_rng rng;
+    icg_rng_seed(&rng, seed, 1);
+    icg_record rec;
+    icg_error err;
+    float p[3] = {x, 0, 0}, n[3] = {0, 0, 1};
+    assert_int_equal(icg_hemisphere_record(divisions, 0, 0, p, n, half_plane_trace, &hp, &rng, &rec, &err), ICG_OK);
+    return rec;
+}
+
 static void translational_gradient_matches_the_half_plane(void **state)
 {
     (void)state;
-    icg_cache *c = new_cache(1, 0.1f, 4096, 0);
-    icg_rng rng;
-    icg_rng_seed(&rng, 2, 1);
     half_plane hp = {2.0, 1.0, 3.0};
-    icg_record rec;
-    icg_error err;
-    float p[3] = {0, 0, 0}, n[3] = {0, 0, 1};
-    assert_int_equal(icg_hemisphere_record(4096, 0, 0, p, n, half_plane_trace, &hp, &rng, &rec, &err), ICG_OK);
+    icg_record rec = under_half_plane(hp, 0, 4096, 2);
     double expect = M_PI * (hp.l1 - hp.l0) / (2 * hp.h);
     assert_float_equal(rec.irradiance[0], M_PI * 2.0, 0.01 * M_PI * 2);
     assert_float_equal(rec.trans_grad[0], expect, 0.05 * expect);
     assert_float_equal(rec.trans_grad[1], 0, 0.05 * expect);
-    icg_cache_free(c);
 }
 
 /* Under the half plane, the irradiance E(x) = pi (l0 + (l1 - l0) f(x)) with
@@ -222,13 +227,8 @@ static void translational_gradient_matches_the_half_plane(void **state)
 static void hessian_ellipse_matches_the_half_plane(void **state)
 {
     (void)state;
-    icg_rng rng;
-    icg_rng_seed(&rng, 6, 1);
     half_plane hp = {2.0, 1.0, 3.0};
-    icg_record rec;
-    icg_error err;
-    float p[3] = {(float)hp.h, 0, 0}, n[3] = {0, 0, 1};
-    assert_int_equal(icg_hemisphere_record(4096, 0, 0, p, n, half_plane_trace, &hp, &rng, &rec, &err), ICG_OK);
+    icg_record rec = under_half_plane(hp, (float)hp.h, 4096, 6);
     double f = 0.5 + 1 / (2 * sqrt(2.0)), f2 = -3 / (pow(2, 3.5) * hp.h * hp.h);
     double lambda = 0.99 * (hp.l1 - hp.l0) * f2 / (hp.l0 + (hp.l1 - hp.l0) * f);
     double expect = pow(4 / fabs(lambda), 0.25);
@@ -242,13 +242,8 @@ static void hessian_ellipse_matches_the_half_plane(void **state)
 static void uniform_light_leaves_the_radii_unlimited(void **state)
 {
     (void)state;
-    icg_rng rng;
-    icg_rng_seed(&rng, 7, 1);
     half_plane hp = {1.0, 2.0, 2.0};
-    icg_record rec;
-    icg_error err;
-    float p[3] = {0, 0, 0}, n[3] = {0, 0, 1};
-    assert_int_equal(icg_hemisphere_record(1024, 0, 0, p, n, half_plane_trace, &hp, &rng, &rec, &err), ICG_OK);
+    icg_record rec = under_half_plane(hp, 0, 1024, 7);
     /* the mesh of hit points ends at the outermost ring of samples, short
      * of the horizon, and the patch it covers curves a little as the point
      * moves (Radiance's mesh ends the same way): 5.5 h here, against Ward's
