@@ -6,8 +6,10 @@
 # (rendered at 4x and at 2x the size and box-filtered down: 16 and 4
 # samples a pixel, as icgrid's --spp 16 and 4); and icgrid (-n 1) over a
 # grid of -aa, -ad and --spp.
-# Error: relative RMSE of luminance against the reference, visible lights
-# and their neighbours left out (tests/tools/imgcmp --clamp 1). For every
+# Error: relative RMSE of luminance between the picture and the reference,
+# over the picture's mean luminance (imgcmp takes the mean of its second
+# image, and rpict's raw pictures must come second), visible lights and
+# their neighbours left out (tests/tools/imgcmp --clamp 1). For every
 # rpict point the table names the cheapest icgrid point with no larger
 # error, and the ratio of their times: the per-core speed-up at equal error.
 #
@@ -19,22 +21,13 @@ cd "$(dirname "$0")/.."
 : "${BUILD:=build}"
 icgrid=${ICGRID:-$PWD/bin/icgrid}
 imgcmp=${TOOLS:-$PWD/$BUILD/tools}/imgcmp
-out=${1:-$(mktemp -d)}
-mkdir -p "$out"
-out=$(cd "$out" && pwd)
+# shellcheck source=bench/lib.sh
+. bench/lib.sh
+out=$(bench_out "${1:-$(mktemp -d)}")
 ref_spp=${EQ_REF_SPP:-4096}
 # shellcheck source=tests/radiance/env.sh
 . tests/radiance/env.sh
 radiance_env
-
-now() { printf '%s' "${EPOCHREALTIME/,/.}"; }
-seconds() { awk -F'[:,]' '/"render":/ {for (i = 1; i <= NF; i++) if ($i ~ /"render"/) print $(i + 1) + 0}' "$1"; }
-raw_error() { "$imgcmp" --clamp 1 "$1" "$2" | awk '{print $8}'; }
-# error_of PICTURE REFERENCE NOISE: the relative RMSE with the reference's own noise taken out
-error_of() {
-    "$imgcmp" --clamp 1 "$2" "$1" |
-        awk -v n="$3" '{ e = $8 * $8 - n * n / 2; printf "%.4f\n", (e > 0 ? sqrt(e) : 0) }'
-}
 
 # The scenes: name, scene file, view file, frame of it, width, height, the
 # ambient options both renderers get, and rpict's settings to measure
@@ -72,7 +65,7 @@ bench_scene() {
     [[ -f $base.refb.exr ]] ||
         "$icgrid" render "${common[@]}" -ab "$ab" -aa 0 --spp "$ref_spp" --seed 1 -o "$base.refb.exr" "${scene[$name]}"
     local noise
-    noise=$(raw_error "$base.refb.exr" "$base.ref.exr")
+    noise=$(bench_raw_error "$base.refb.exr" "$base.ref.exr")
     # the picture's size as icgrid made it (the view's aspect may shorten one side): rpict gets it with -pa 0
     w=$(awk -F'[:,]' '/"width"/ {print $2 + 0}' "$base.ref.json")
     h=$(awk -F'[:,]' '/"height"/ {print $2 + 0}' "$base.ref.json")
@@ -94,14 +87,13 @@ bench_scene() {
     for set in "${sets[@]}"; do
       for scale in 4 2; do
         local t0 t1 e
-        t0=$(now)
+        t0=$(bench_now)
         # shellcheck disable=SC2086
         rpict $viewopts -pa 0 -x $((scale * w)) -y $((scale * h)) -ps 1 $amb $set -lw 0 -lr 8 "$base.oct" |
             pfilt -1 -pa 0 -x "$w" -y "$h" >"$base.rp$i.hdr"
-        t1=$(now)
+        t1=$(bench_now)
         pvalue -h -H -df -o "$base.rp$i.hdr" >"$base.rp$i.raw"
-        e=$("$imgcmp" --clamp 1 "$base.ref.exr" "$base.rp$i.raw" |
-            awk -v n="$noise" '{ e = $8 * $8 - n * n / 2; printf "%.4f\n", (e > 0 ? sqrt(e) : 0) }')
+        e=$(bench_error "$base.ref.exr" "$base.rp$i.raw" "$noise")
         rp_t+=("$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')")
         rp_e+=("$e")
         rp_name+=("$amb $set (${scale}x)")
@@ -118,8 +110,8 @@ bench_scene() {
                 # shellcheck disable=SC2086
                 "$icgrid" render "${common[@]}" -n 1 $amb -aa "$aa" -ad "$ad" -as $((ad / 4)) --spp "$spp" \
                     -o "$base.$tag.exr" --stats "$base.$tag.json" "${scene[$name]}"
-                t=$(seconds "$base.$tag.json")
-                e=$(error_of "$base.$tag.exr" "$base.ref.exr" "$noise")
+                t=$(bench_render_seconds "$base.$tag.json")
+                e=$(bench_error "$base.ref.exr" "$base.$tag.exr" "$noise")
                 ic_t+=("$t")
                 ic_e+=("$e")
                 ic_name+=("-aa $aa -ad $ad -as $((ad / 4)) --spp $spp")

@@ -14,9 +14,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 icgrid=${ICGRID:-$PWD/bin/icgrid}
-out=${1:-$(mktemp -d)}
-mkdir -p "$out"
-out=$(cd "$out" && pwd)
+# shellcheck source=bench/lib.sh
+. bench/lib.sh
+out=$(bench_out "${1:-$(mktemp -d)}")
 width=${GROWTH_SIZE:-160}
 height=$((width * 3 / 4))
 keyframes=${GROWTH_KEYFRAMES:-8}

@@ -22,6 +22,8 @@ icgrid=${ICGRID:-$PWD/bin/icgrid}
 imgcmp=${TOOLS:-$PWD/$BUILD/tools}/imgcmp
 out=${1:-$(mktemp -d)}
 mkdir -p "$out"
+# shellcheck source=bench/lib.sh
+. bench/lib.sh
 
 size=${ICACHE_SIZE:-128}
 ab=2
@@ -30,10 +32,7 @@ ambient=(-ar 256 -ad 1024 -as 256)
 . tests/radiance/env.sh
 radiance_env
 
-seconds() { awk -F'[:,]' '/"render":/ {for (i = 1; i <= NF; i++) if ($i ~ /"render"/) print $(i + 1) + 0}' "$1"; }
-raw_error() { "$imgcmp" --clamp 1 "$1" "$2" | awk '{print $8}'; }
 ref_noise=0
-error_of() { raw_error "$1" "$2" | awk -v n="$ref_noise" '{ e = $1 * $1 - n * n / 2; printf "%.4f\n", (e > 0 ? sqrt(e) : 0) }'; }
 
 bench_scene() {
     local name=$1 scene=$2 view=$3 ref_spp=$4 radiance_aa=$5
@@ -43,8 +42,8 @@ bench_scene() {
     echo "### $name ($scene, ${size}px, -ab $ab, ${ambient[*]})"
     "$icgrid" render "${common[@]}" -aa 0 --spp "$ref_spp" -o "$base.ref.exr" --stats "$base.ref.json" "$scene"
     "$icgrid" render "${common[@]}" -aa 0 --spp "$ref_spp" --seed 1 -o "$base.refb.exr" "$scene"
-    ref_noise=$(raw_error "$base.refb.exr" "$base.ref.exr")
-    echo "reference: -aa 0 --spp $ref_spp, $(seconds "$base.ref.json") s, twice; rmse between the two $ref_noise"
+    ref_noise=$(bench_raw_error "$base.refb.exr" "$base.ref.exr")
+    echo "reference: -aa 0 --spp $ref_spp, $(bench_render_seconds "$base.ref.json") s, twice; rmse between the two $ref_noise"
     echo
     echo "| method | time s (2 threads) | rel. RMSE | level-0 hit ratio | records |"
     echo "|---|---|---|---|---|"
@@ -52,8 +51,8 @@ bench_scene() {
     for spp in 16 64 256 1024; do
         "$icgrid" render "${common[@]}" -aa 0 --spp "$spp" --seed 2 -o "$base.bf$spp.exr" --stats "$base.bf$spp.json" "$scene"
         local t e
-        t=$(seconds "$base.bf$spp.json")
-        e=$(error_of "$base.bf$spp.exr" "$base.ref.exr")
+        t=$(bench_render_seconds "$base.bf$spp.json")
+        e=$(bench_error "$base.bf$spp.exr" "$base.ref.exr" "$ref_noise")
         bf_t+=("$t")
         bf_e+=("$e")
         echo "| brute force --spp $spp | $t | $e | | |"
@@ -63,8 +62,8 @@ bench_scene() {
         "$icgrid" render "${common[@]}" -aa "$aa" "${ambient[@]}" --spp 16 \
             -o "$base.ic$aa.exr" --stats "$base.ic$aa.json" "$scene"
         local t e ratio records
-        t=$(seconds "$base.ic$aa.json")
-        e=$(error_of "$base.ic$aa.exr" "$base.ref.exr")
+        t=$(bench_render_seconds "$base.ic$aa.json")
+        e=$(bench_error "$base.ic$aa.exr" "$base.ref.exr" "$ref_noise")
         ratio=$(grep -o '"level": 0, "hits": [0-9]*, "misses": [0-9]*, "hit_ratio": [0-9.]*' "$base.ic$aa.json" |
             awk '{print $NF}')
         records=$(grep -o '"records_created": [0-9]*' "$base.ic$aa.json" | awk '{print $2}')
@@ -102,13 +101,12 @@ bench_scene() {
             "$base.oct" | pfilt -1 -pa 0 -x "$w" -y "$h" > "$base.rp$aa.hdr"
         t1=$(date +%s.%N)
         pvalue -h -H -df -o "$base.rp$aa.hdr" > "$base.rp$aa.raw"
-        re=$("$imgcmp" --clamp 1 "$base.ref.exr" "$base.rp$aa.raw" |
-            awk -v n="$ref_noise" '{ e = $8 * $8 - n * n / 2; printf "%.4f\n", (e > 0 ? sqrt(e) : 0) }')
+        re=$(bench_error "$base.ref.exr" "$base.rp$aa.raw" "$ref_noise")
         "$icgrid" render "${common[@]}" -n 1 -aa "$aa" "${ambient[@]}" --spp 16 \
             -o "$base.ic1_$aa.exr" --stats "$base.ic1_$aa.json" "$scene"
         local it ie
-        it=$(seconds "$base.ic1_$aa.json")
-        ie=$(error_of "$base.ic1_$aa.exr" "$base.ref.exr")
+        it=$(bench_render_seconds "$base.ic1_$aa.json")
+        ie=$(bench_error "$base.ic1_$aa.exr" "$base.ref.exr" "$ref_noise")
         awk -v aa="$aa" -v t0="$t0" -v t1="$t1" -v re="$re" -v it="$it" -v ie="$ie" \
             'BEGIN { printf "| %s | %.2f | %s | %s | %s | %.1fx |\n", aa, t1 - t0, re, it, ie, (t1 - t0) / it }'
     done

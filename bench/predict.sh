@@ -25,10 +25,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 two=${1:?usage: bench/predict.sh TWOPASS_DIR SINGLEPASS_DIR [OUTDIR]}
 one=${2:?usage: bench/predict.sh TWOPASS_DIR SINGLEPASS_DIR [OUTDIR]}
-out=${3:-$(mktemp -d)}
-mkdir -p "$out"
+# shellcheck source=bench/lib.sh
+. bench/lib.sh
+out=$(bench_out "${3:-$(mktemp -d)}")
 slots=${PREDICT_SLOTS:-$(nproc)}
-now() { printf '%s' "${EPOCHREALTIME/,/.}"; }
 
 # total seconds of each job's --stats file matching a glob, one a line
 job_seconds() {
@@ -53,14 +53,14 @@ if [[ -z $task_s || -z $dep_s ]]; then
     # warm up first: a cluster just started schedules its first tasks slowly
     # (4.2 s a task a slot measured, against 1.0 s once it runs)
     sbatch --quiet --wait --array=1-4 --output=/dev/null --wrap true >/dev/null
-    t0=$(now)
+    t0=$(bench_now)
     sbatch --quiet --wait --array=1-20 --output=/dev/null --wrap true >/dev/null
-    t1=$(now)
+    t1=$(bench_now)
     j1=$(sbatch --parsable --output=/dev/null --wrap true)
     j2=$(sbatch --parsable --output=/dev/null --dependency=afterok:"$j1" --wrap true)
     j3=$(sbatch --parsable --output=/dev/null --dependency=afterok:"$j2" --wrap true)
     sbatch --quiet --wait --output=/dev/null --dependency=afterok:"$j3" --wrap true >/dev/null
-    t2=$(now)
+    t2=$(bench_now)
     cpus=$(sinfo -h -o %C | awk -F/ '{print $4}')
     task_s=$(awk -v a="$t0" -v b="$t1" -v c="$cpus" 'BEGIN { printf "%.2f", (b - a) * c / 20 }')
     dep_s=$(awk -v a="$t1" -v b="$t2" 'BEGIN { printf "%.2f", (b - a) / 4 }')

@@ -14,16 +14,15 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 icgrid=${ICGRID:-$PWD/bin/icgrid}
-out=${1:-$(mktemp -d)}
-mkdir -p "$out"
-out=$(cd "$out" && pwd)
+# shellcheck source=bench/lib.sh
+. bench/lib.sh
+out=$(bench_out "${1:-$(mktemp -d)}")
 width=${TRIANGLES_SIZE:-160}
 height=$((width * 3 / 4))
 ambient=(-ab 2 -aa 0.2 -ad 512 -as 128 -ar 64)
 # shellcheck source=tests/radiance/env.sh
 . tests/radiance/env.sh
 radiance_env
-now() { printf '%s' "${EPOCHREALTIME/,/.}"; }
 # peak KB of a command run through /usr/bin/time -f %M into FILE (empty without it)
 timed() {
     local file=$1
@@ -47,14 +46,14 @@ for v in ${TRIANGLES_VARIANTS:-tiny coarse full}; do
     rad=$(scenes/temple/radiance.sh "$v" | tail -1)
     timed "$out/$v.icgrid.mem" "$icgrid" render -vf scenes/temple/default.vf -x "$width" -y "$height" "${ambient[@]}" \
         -n 1 -q -o "$out/$v.exr" --stats "$out/$v.json" "${scene[$v]}"
-    t0=$(now)
+    t0=$(bench_now)
     # the scene's !xform paths are relative to its folder, as rpict's users run it
     (cd "$(dirname "$rad")" && timed "$out/$v.oconv.mem" oconv -f "$(basename "$rad")") >"$out/$v.oct"
-    t1=$(now)
+    t1=$(bench_now)
     # shellcheck disable=SC2086
     timed "$out/$v.rpict.mem" rpict $view -x "$width" -y "$height" "${ambient[@]}" -lw 0 -lr 8 "$out/$v.oct" \
         >"$out/$v.hdr"
-    t2=$(now)
+    t2=$(bench_now)
     awk -v json="$out/$v.json" -v t0="$t0" -v t1="$t1" -v t2="$t2" -v im="$(cat "$out/$v.icgrid.mem")" \
         -v rm="$(cat "$out/$v.rpict.mem")" '
         BEGIN {
