@@ -142,6 +142,11 @@ static icg_status write_header(exr_context_t ctxt, const icg_image *img, const e
     if (!rc)
         rc = exr_initialize_required_attr_simple(ctxt, part, img->width, img->height,
                                                  EXR_COMPRESSION_ZIP);
+    /* zlib's level 3, its last fast one (levels 4 and up search lazily):
+     * the file is a tenth larger, and at the default level deflate took a
+     * tenth of a small frame's job */
+    if (!rc)
+        rc = exr_set_zip_compression_level(ctxt, part, 3);
     /* Names over 31 bytes (a long layer name plus ".X") need the long-name
      * flag in the version field; set it only then, for older readers. */
     for (int i = 0; !rc && i < nsrc; i++)

@@ -61,6 +61,10 @@ static int encode(FILE *fp, const icg_image *img, double scale, png_bytep row, p
         return -1;
     }
     png_init_io(png, fp);
+    /* previews and video frames: zlib's level 3, its last fast one, for a
+     * file about a fifth larger than at the default level in a third of
+     * the time */
+    png_set_compression_level(png, 3);
     png_set_IHDR(png, info, (png_uint_32)img->width, (png_uint_32)img->height, 8,
                  PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                  PNG_FILTER_TYPE_DEFAULT);

@@ -66,6 +66,7 @@ typedef struct {
     double psa;           /* projected solid angle: closed form, or an estimate */
     const icg_material *emitter; /* the light's material: its radiance, a glow's radius, a spot's cone */
     bool exact;           /* psa is the closed form */
+    bool plain;           /* a planar light seen straight, without a pattern, a cone or a radius */
     float potential[3];   /* unoccluded contribution */
     float brightness;     /* its luminance: the sort key */
     float tail;           /* brightness of this and every fainter light */
@@ -73,11 +74,26 @@ typedef struct {
     float tints[TINT_CELLS + 1][TINT_CELLS + 1][3];
 } source;
 
+/* The camera-quality positions of one light cut ku x kv for one pattern,
+ * (u, v) on the light's unit square, filled as pieces are asked for: they
+ * are the same for every point (only the cut changes, with the distance),
+ * so neighbouring pixels reuse them rather than hash them again. */
+typedef struct {
+    uint64_t pattern;     /* the source's pattern hash (its light, cut and pattern); 0: unused */
+    int slot, ku, kv;
+    float dj;
+    float u[MAX_PIECES], v[MAX_PIECES];
+    bool known[MAX_PIECES];
+} position_set;
+
+#define POSITION_SETS 16  /* direct-mapped by the pattern hash */
+
 struct icg_direct_scratch {
     source *sources;
     int capacity;
     piece pieces[MAX_PIECES];
     int order[MAX_PIECES];
+    position_set sets[POSITION_SETS];
 };
 
 icg_status icg_direct_scratch_create(icg_direct_scratch **scratch, int light_count, icg_error *err)
@@ -275,43 +291,54 @@ static void multi_jitter_setup(source *src)
     src->shuffled = true;
 }
 
-/* Where in its piece a sample lies: multi-jittered and fixed on the light at
- * camera quality, else from the path's stream; -dj scales the offset from
- * the piece's centre (0: the centre, Radiance's -dj 0). */
-static void jitter(const icg_integrator *in, icg_path *path, const icg_direct_query *q, source *src, int iu,
-                   int iv, float *ju, float *jv)
+/* Where in its piece a sample lies, as (u, v) on the light: multi-jittered
+ * and fixed on the light at camera quality, else from the path's stream;
+ * -dj scales the offset from the piece's centre (0: the centre, Radiance's
+ * -dj 0). */
+static void piece_position(const icg_integrator *in, icg_path *path, const icg_direct_query *q, source *src, int iu,
+                           int iv, float *u, float *v)
 {
-    float a, b;
-    if (q->fine) {
+    float a, b, dj = in->opt->source_jitter;
+    if (!q->fine) {
+        a = icg_rng_float(&path->rng);
+        b = icg_rng_float(&path->rng);
+        *u = icg_light_piece_uv(iu, 0.5f + dj * (a - 0.5f), src->ku);
+        *v = icg_light_piece_uv(iv, 0.5f + dj * (b - 0.5f), src->kv);
+        return;
+    }
+    position_set *set = &path->scratch->sets[src->pattern % POSITION_SETS];
+    if (set->pattern != src->pattern || set->slot != src->slot || set->ku != src->ku || set->kv != src->kv ||
+        set->dj != dj) {
+        *set = (position_set){.pattern = src->pattern, .slot = src->slot, .ku = src->ku, .kv = src->kv, .dj = dj};
+    }
+    int p = iv * src->ku + iu;
+    if (!set->known[p]) {
         if (!src->shuffled)
             multi_jitter_setup(src);
         uint64_t h = icg_hash_mix(src->pattern ^ ((uint64_t)iu << 16) ^ (uint64_t)iv);
         float xa = (float)(h >> 40) * (1.0f / 16777216.0f), xb = (float)((h >> 8) & 0xffffff) * (1.0f / 16777216.0f);
         a = ((float)src->perm_u[iv] + xa) / (float)src->kv;
         b = ((float)src->perm_v[iu] + xb) / (float)src->ku;
-    } else {
-        a = icg_rng_float(&path->rng);
-        b = icg_rng_float(&path->rng);
+        set->u[p] = icg_light_piece_uv(iu, 0.5f + dj * (a - 0.5f), src->ku);
+        set->v[p] = icg_light_piece_uv(iv, 0.5f + dj * (b - 0.5f), src->kv);
+        set->known[p] = true;
     }
-    float dj = in->opt->source_jitter;
-    *ju = 0.5f + dj * (a - 0.5f);
-    *jv = 0.5f + dj * (b - 0.5f);
+    *u = set->u[p];
+    *v = set->v[p];
 }
 
-/* A point of piece (iu, iv) of src cut ku x kv, seen from the point, its
- * direction in the world; *spot the spotlight's factor, false outside the
- * cone. */
-static bool sample_piece(const icg_integrator *in, icg_path *path, const source *src, int ku, int kv, int iu, int iv,
-                         float ju, float jv, icg_light_sample *ls, float *spot, float tint[3])
+/* The point at (u, v) of src, seen from the point, its direction in the
+ * world; *spot the spotlight's factor, false outside the cone. */
+static bool sample_piece(const icg_integrator *in, icg_path *path, const source *src, float u, float v,
+                         icg_light_sample *ls, float *spot, float tint[3])
 {
     *spot = 1;
-    if (!icg_light_sample_piece(in->scene, src->light, src->from, ku, kv, iu, iv, ju, jv, ls) ||
-        !(ls->solid_angle > 0))
+    if (!icg_light_sample_at(in->scene, src->light, src->from, u, v, ls) || !(ls->solid_angle > 0))
         return false;
     if (tint && src->lattice) { /* between the lattice's corners */
-        float u = ((float)iu + ju) / (float)ku * TINT_CELLS, v = ((float)iv + jv) / (float)kv * TINT_CELLS;
-        int a = u >= TINT_CELLS ? TINT_CELLS - 1 : (int)u, b = v >= TINT_CELLS ? TINT_CELLS - 1 : (int)v;
-        float fu = u - (float)a, fv = v - (float)b;
+        float lu = u * TINT_CELLS, lv = v * TINT_CELLS;
+        int a = lu >= TINT_CELLS ? TINT_CELLS - 1 : (int)lu, b = lv >= TINT_CELLS ? TINT_CELLS - 1 : (int)lv;
+        float fu = lu - (float)a, fv = lv - (float)b;
         for (int k = 0; k < 3; k++)
             tint[k] = (1 - fv) * ((1 - fu) * src->tints[b][a][k] + fu * src->tints[b][a + 1][k]) +
                       fv * ((1 - fu) * src->tints[b + 1][a][k] + fu * src->tints[b + 1][a + 1][k]);
@@ -356,8 +383,7 @@ static void tint_lattice(const icg_integrator *in, icg_path *path, source *src)
             /* a corner exactly: the uncut light at (a, b) / TINT_CELLS; sample_piece leaves the
                tint alone when the corner cannot send light here (the -1), sets it else (0 is black) */
             src->tints[b][a][0] = -1;
-            sample_piece(in, path, src, 1, 1, 0, 0, (float)a / TINT_CELLS, (float)b / TINT_CELLS, &ls, &spot,
-                         src->tints[b][a]);
+            sample_piece(in, path, src, (float)a / TINT_CELLS, (float)b / TINT_CELLS, &ls, &spot, src->tints[b][a]);
             if (src->tints[b][a][0] < 0)
                 return;
         }
@@ -395,14 +421,29 @@ static bool beyond_reach(const icg_integrator *in, const source *src, const icg_
 static void piece_geometry(const icg_integrator *in, icg_path *path, const icg_direct_query *q, source *src,
                            const icg_surface *sf, int iu, int iv, piece *pc)
 {
-    float ju, jv;
-    jitter(in, path, q, src, iu, iv, &ju, &jv);
+    float u, v;
+    piece_position(in, path, q, src, iu, iv, &u, &v);
     icg_light_sample ls;
     pc->state = 1;
     pc->share = pc->spec = 0;
     pc->tint[0] = pc->tint[1] = pc->tint[2] = 1;
+    if (src->plain && !sf->below && !sf->glossy && !sf->fresnel_diffuse) {
+        /* the same as below with what cannot happen left out: most pieces are these */
+        pc->back = false;
+        if (!icg_planar_light_sample(&in->lights[src->light], src->from, u, v, &ls) || !(ls.solid_angle > 0))
+            return;
+        float cos_i = dot3(ls.dir, sf->ns), cos_g = dot3(ls.dir, sf->ng);
+        if (!(cos_i > 0 && cos_g > 0))
+            return;
+        pc->dist = ls.distance * (1 - 1e-4f) - icg_ray_offset(ls.pos, ls.distance);
+        if (!(pc->dist > 0))
+            return;
+        memcpy(pc->dir, ls.dir, sizeof pc->dir);
+        pc->share = cos_i * (ls.solid_angle * src->inv_pieces);
+        return;
+    }
     float spot;
-    if (!sample_piece(in, path, src, src->ku, src->kv, iu, iv, ju, jv, &ls, &spot, pc->tint))
+    if (!sample_piece(in, path, src, u, v, &ls, &spot, pc->tint))
         return;
     float cos_i = dot3(ls.dir, sf->ns), cos_g = dot3(ls.dir, sf->ng);
     pc->back = cos_i < 0 && cos_g < 0 && sf->below;
@@ -494,20 +535,33 @@ static bool corners_agree(const icg_integrator *in, icg_path *path, const source
                           const icg_surface *sf, bool blocked)
 {
     static const float at[4][2] = {{0.001f, 0.001f}, {0.999f, 0.001f}, {0.001f, 0.999f}, {0.999f, 0.999f}};
+    float dir[4][3], dist[4];
+    int n = 0;
     for (int c = 0; c < 4; c++) {
         icg_light_sample ls; /* at a corner of the light uncut */
         float spot;
-        if (!sample_piece(in, path, src, 1, 1, 0, 0, at[c][0], at[c][1], &ls, &spot, NULL) || dot3(ls.dir, sf->ns) <= 0 ||
+        if (!sample_piece(in, path, src, at[c][0], at[c][1], &ls, &spot, NULL) || dot3(ls.dir, sf->ns) <= 0 ||
             dot3(ls.dir, sf->ng) <= 0)
             continue;
-        float dist = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - icg_ray_offset(ls.pos, ls.distance), tr[3];
-        if (!(dist > 0))
+        dist[n] = isinf(ls.distance) ? INFINITY : ls.distance * (1 - 1e-4f) - icg_ray_offset(ls.pos, ls.distance);
+        if (!(dist[n] > 0))
             continue;
-        source_shadow(in, path, src, above, ls.dir, dist, tr);
-        bool dark = tr[0] == 0 && tr[1] == 0 && tr[2] == 0;
-        if (dark != blocked)
-            return false;
+        memcpy(dir[n++], ls.dir, sizeof dir[0]);
     }
+    bool dark[4];
+    if (!src->virt && !in->has_see_through && n > 2) { /* straight rays: one packet */
+        icg_scene_occluded_packet(in->scene, n, above, (const float(*)[3])dir, dist, dark);
+        path->counts->shadow += (uint64_t)n;
+    } else {
+        for (int c = 0; c < n; c++) {
+            float tr[3];
+            source_shadow(in, path, src, above, dir[c], dist[c], tr);
+            dark[c] = tr[0] == 0 && tr[1] == 0 && tr[2] == 0;
+        }
+    }
+    for (int c = 0; c < n; c++)
+        if (dark[c] != blocked)
+            return false;
     return true;
 }
 
@@ -524,9 +578,9 @@ static bool coarse_agree(const piece *pcs, const int *idx, int n, bool *blocked,
             continue;
         active++;
         dark += pc->tr[0] == 0 && pc->tr[1] == 0 && pc->tr[2] == 0;
-        for (int k = 0; k < 3; k++) {
-            lo[k] = fminf(lo[k], pc->tr[k]);
-            hi[k] = fmaxf(hi[k], pc->tr[k]);
+        for (int k = 0; k < 3; k++) { /* comparisons, not fminf and fmaxf (calls here): tr is finite */
+            lo[k] = pc->tr[k] < lo[k] ? pc->tr[k] : lo[k];
+            hi[k] = pc->tr[k] > hi[k] ? pc->tr[k] : hi[k];
             sum[k] += (double)pc->tr[k] * pc->share;
         }
         weight += pc->share;
@@ -601,27 +655,34 @@ static void light_contribution(const icg_integrator *in, icg_path *path, const i
         }
     if (!agreed)
         trace_pieces(in, path, src, sf, above, pcs, rest, nr);
-    /* front, and behind a surface that transmits */
-    double share = 0, seen[2][3] = {{0, 0, 0}, {0, 0, 0}}, spec[2][3] = {{0, 0, 0}, {0, 0, 0}};
+    /* front, and behind a surface that transmits (apart: sums whose index
+     * is fixed stay in registers) */
+    double share = 0, seen[3] = {0, 0, 0}, spec[3] = {0, 0, 0}, seen_back[3] = {0, 0, 0}, spec_back[3] = {0, 0, 0};
     for (int p = 0; p < n; p++) {
         piece *pc = &pcs[p];
         if (pc->state == 0)
             continue;
         const float *tr = pc->state == 2 && !agreed ? pc->tr : vis;
-        if (!pc->back)
-            share += pc->share;
+        if (pc->back) {
+            for (int k = 0; k < 3; k++) {
+                seen_back[k] += (double)pc->share * tr[k] * pc->tint[k];
+                spec_back[k] += (double)pc->spec * tr[k] * pc->tint[k];
+            }
+            continue;
+        }
+        share += pc->share;
         for (int k = 0; k < 3; k++) {
-            seen[pc->back][k] += (double)pc->share * tr[k] * pc->tint[k];
-            spec[pc->back][k] += (double)pc->spec * tr[k] * pc->tint[k];
+            seen[k] += (double)pc->share * tr[k] * pc->tint[k];
+            spec[k] += (double)pc->spec * tr[k] * pc->tint[k];
         }
     }
     for (int k = 0; k < 3; k++) {
         /* the closed form times the visible fraction, or the pieces' own sum */
-        double diffuse_psa = src->exact ? (agreed ? src->psa * vis[k] : (share > 0 ? src->psa * seen[0][k] / share : 0))
-                                        : seen[0][k];
-        out[k] += radiance[k] * (float)(sf->diffuse[k] / PI_F * diffuse_psa + sf->spec_color[k] * spec[0][k]);
+        double diffuse_psa = src->exact ? (agreed ? src->psa * vis[k] : (share > 0 ? src->psa * seen[k] / share : 0))
+                                        : seen[k];
+        out[k] += radiance[k] * (float)(sf->diffuse[k] / PI_F * diffuse_psa + sf->spec_color[k] * spec[k]);
         if (sf->below)
-            out[k] += radiance[k] * (float)(sf->tdiffuse[k] / PI_F * seen[1][k] + sf->tspec_color[k] * spec[1][k]);
+            out[k] += radiance[k] * (float)(sf->tdiffuse[k] / PI_F * seen_back[k] + sf->tspec_color[k] * spec_back[k]);
     }
 }
 
@@ -637,7 +698,8 @@ static double probe(const icg_integrator *in, const source *src, const icg_surfa
         for (int i = 0; i < side * side; i++) {
             icg_light_sample ls;
             float spot;
-            if (!sample_piece(in, NULL, src, side, side, i % side, i / side, 0.5f, 0.5f, &ls, &spot, NULL))
+            float u = icg_light_piece_uv(i % side, 0.5f, side), v = icg_light_piece_uv(i / side, 0.5f, side);
+            if (!sample_piece(in, NULL, src, u, v, &ls, &spot, NULL))
                 continue;
             float cos_i = dot3(ls.dir, sf->ns);
             if (cos_i < 0 && sf->below)
@@ -685,6 +747,9 @@ static bool source_setup(const icg_integrator *in, const icg_direct_query *q, in
         icg_light_pieces(in->scene, light, src->from, opt->source_subdivision, OTHER_MAX_SIDE, &src->ku,
                          &src->kv);
     src->inv_pieces = 1.0f / (float)(src->ku * src->kv);
+    icg_light_kind kind = in->lights[light].kind;
+    src->plain = !src->virt && (kind == ICG_LIGHT_TRIANGLE || kind == ICG_LIGHT_PARALLELOGRAM) &&
+                 !src->emitter->spot && src->emitter->type != ICG_MAT_GLOW && src->emitter->pattern < 0;
     src->shuffled = false;
     src->pattern = icg_hash_mix(((uint64_t)q->pattern << 32) ^ ((uint64_t)(uint32_t)slot << 8) ^
                                 (uint64_t)(src->ku * 17 + src->kv));

@@ -143,7 +143,7 @@ static bool pretest(const icg_integrator *in, const icg_virtual *v, const float 
         icg_mirror_sample(in->scene, v->mirror[0], u[0], u[1], u[2], p);
         icg_virtual_image(in, v, 1, true, p, from);
         icg_light_sample ls;
-        if (!icg_light_sample_piece(in->scene, v->light, from, 1, 1, 0, 0, u[3], u[4], &ls))
+        if (!icg_light_sample_at(in->scene, v->light, from, u[3], u[4], &ls))
             continue;
         icg_virtual_unfold(in, v, 1, ls.dir, dir);
         if (dot3(dir, m->normal) <= 0)

@@ -147,12 +147,6 @@ void icg_triangle_fill_hit(const icg_scene *g, unsigned prim, float u, float v, 
     }
 }
 
-float icg_ray_offset(const float p[3], float t)
-{
-    float m = fmaxf(fmaxf(fabsf(p[0]), fabsf(p[1])), fabsf(p[2]));
-    return 1e-5f * fmaxf(m, 1e-3f) + 1e-6f * t;
-}
-
 /* Fills hit from an Embree hit; t, instance and geometry IDs, primID, u, v
  * and Ng as Embree gives them. */
 static void fill_hit(const icg_scene *s, const float org[3], const float dir[3], float t, unsigned inst,

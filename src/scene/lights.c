@@ -113,30 +113,9 @@ static void cone_direction(const float axis[3], float cos_max, float s, float t,
     icg_onb_to_world(axis, x * scale, y * scale, cos_t, dir);
 }
 
-/* From pos towards ls->pos, for uniform sampling by area. */
-static bool towards_area_point(const float pos[3], const float normal[3], float area, icg_light_sample *ls)
-{
-    float d[3] = {ls->pos[0] - pos[0], ls->pos[1] - pos[1], ls->pos[2] - pos[2]};
-    float dist2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    if (!(dist2 > 0))
-        return false;
-    ls->distance = sqrtf(dist2);
-    float inv = 1 / ls->distance;
-    for (int k = 0; k < 3; k++)
-        ls->dir[k] = d[k] * inv;
-    /* the emitting side is the side the normal points to */
-    float cos_light = -(ls->dir[0] * normal[0] + ls->dir[1] * normal[1] + ls->dir[2] * normal[2]);
-    if (cos_light <= 1e-7f)
-        return false;
-    ls->solid_angle = area * cos_light * inv * inv;
-    return true;
-}
-
-bool icg_light_sample_piece(const icg_scene *s, int light, const float pos[3], int ku, int kv, int iu, int iv,
-                            float ju, float jv, icg_light_sample *ls)
+bool icg_light_sample_at(const icg_scene *s, int light, const float pos[3], float u, float v, icg_light_sample *ls)
 {
     const icg_light *l = &s->lights[light];
-    float u = ((float)iu + ju) / (float)ku, v = ((float)iv + jv) / (float)kv;
     float dist, sin_a;
     if (l->kind == ICG_LIGHT_DISTANT) {
         const icg_distant *d = &s->distants[l->index];
@@ -149,14 +128,8 @@ bool icg_light_sample_piece(const icg_scene *s, int light, const float pos[3], i
         }
         return true;
     }
-    if (l->kind == ICG_LIGHT_TRIANGLE || l->kind == ICG_LIGHT_PARALLELOGRAM) {
-        if (l->kind == ICG_LIGHT_TRIANGLE && u + v > 1) /* fold the far half of the parallelogram back */
-            u = 1 - u, v = 1 - v;
-        for (int k = 0; k < 3; k++)
-            ls->pos[k] = l->corner[k] + u * l->side_u[k] + v * l->side_v[k];
-        memcpy(ls->normal, l->normal, sizeof ls->normal);
-        return towards_area_point(pos, l->normal, l->area, ls);
-    }
+    if (l->kind == ICG_LIGHT_TRIANGLE || l->kind == ICG_LIGHT_PARALLELOGRAM)
+        return icg_planar_light_sample(l, pos, u, v, ls);
     const icg_quadric *q = &s->quadrics[l->index];
     if (sphere_cone(s, l, pos, &dist, &sin_a)) {
         float axis[3], cos_max = sqrtf(fmaxf(0, 1 - sin_a * sin_a));
@@ -177,7 +150,7 @@ bool icg_light_sample_piece(const icg_scene *s, int light, const float pos[3], i
     float normal[3];
     icg_quadric_sample(q, u, v, ls->pos, normal);
     memcpy(ls->normal, normal, sizeof ls->normal);
-    return towards_area_point(pos, normal, l->area, ls);
+    return icg_light_towards(pos, normal, l->area, ls);
 }
 
 void icg_scene_background(const icg_scene *s, const float dir[3], bool count_sampled, icg_cal_state *cal,

@@ -3,6 +3,7 @@
 #ifndef ICG_SCENE_H
 #define ICG_SCENE_H
 
+#include <math.h>
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -211,7 +212,14 @@ typedef struct {
  * small glass sphere seen from afar, 3% at its rim). It does not depend on
  * the scene's extent, so a small object far away does not push every ray
  * of the scene off its surfaces. */
-float icg_ray_offset(const float p[3], float t);
+static inline float icg_ray_offset(const float p[3], float t)
+{
+    /* comparisons rather than fmaxf, which is a call here: p is finite */
+    float a = p[0] < 0 ? -p[0] : p[0], b = p[1] < 0 ? -p[1] : p[1], c = p[2] < 0 ? -p[2] : p[2];
+    float m = a > b ? a : b;
+    m = m > c ? m : c;
+    return 1e-5f * (m > 1e-3f ? m : 1e-3f) + 1e-6f * t;
+}
 
 typedef struct icg_scene icg_scene;
 
@@ -308,9 +316,10 @@ void icg_scene_intersect_packet(const icg_scene *scene, int count,
 void icg_light_pieces(const icg_scene *scene, int light, const float pos[3], float ds, int max_side,
                       int *ku, int *kv);
 
-/* A point on light `light` for shading point `pos`: in piece (iu, iv) of a
- * ku x kv cut, at offsets (ju, jv) in [0, 1) within the piece (0.5, 0.5 is
- * its centre). `solid_angle` is the reciprocal of the pdf (per steradian)
+/* A point on light `light` for shading point `pos`, at (u, v) of the unit
+ * square the light is mapped from: piece (iu, iv) of a ku x kv cut, at
+ * offsets (ju, jv) within it (0.5, 0.5 its centre), is u = (iu + ju) / ku,
+ * v = (iv + jv) / kv (icg_light_piece_uv). `solid_angle` is the reciprocal of the pdf (per steradian)
  * of sampling the whole light uniformly (by area, or by solid angle for
  * spheres and distant sources); each piece holds 1 / (ku kv) of it. False
  * when the point cannot send light to pos (behind the emitting side, or pos
@@ -323,8 +332,45 @@ typedef struct {
     float normal[3];     /* the light's unit normal there as it was defined (distant: -dir), for patterns */
 } icg_light_sample;
 
-bool icg_light_sample_piece(const icg_scene *scene, int light, const float pos[3], int ku, int kv, int iu, int iv,
-                            float ju, float jv, icg_light_sample *ls);
+bool icg_light_sample_at(const icg_scene *scene, int light, const float pos[3], float u, float v,
+                         icg_light_sample *ls);
+
+/* From pos towards ls->pos on an emitter of unit normal `normal` and area
+ * `area` sampled uniformly by area: ls's direction, distance and solid
+ * angle; false when pos is behind the emitting side or on it. */
+static inline bool icg_light_towards(const float pos[3], const float normal[3], float area, icg_light_sample *ls)
+{
+    float d[3] = {ls->pos[0] - pos[0], ls->pos[1] - pos[1], ls->pos[2] - pos[2]};
+    float dist2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    if (!(dist2 > 0))
+        return false;
+    ls->distance = sqrtf(dist2);
+    float inv = 1 / ls->distance;
+    for (int k = 0; k < 3; k++)
+        ls->dir[k] = d[k] * inv;
+    /* the emitting side is the side the normal points to */
+    float cos_light = -(ls->dir[0] * normal[0] + ls->dir[1] * normal[1] + ls->dir[2] * normal[2]);
+    if (cos_light <= 1e-7f)
+        return false;
+    ls->solid_angle = area * cos_light * inv * inv;
+    return true;
+}
+
+/* icg_light_sample_at for a planar light (triangle, parallelogram), inline:
+ * direct lighting calls it for every piece of a light. */
+static inline bool icg_planar_light_sample(const icg_light *l, const float pos[3], float u, float v,
+                                           icg_light_sample *ls)
+{
+    if (l->kind == ICG_LIGHT_TRIANGLE && u + v > 1) /* fold the far half of the parallelogram back */
+        u = 1 - u, v = 1 - v;
+    for (int k = 0; k < 3; k++) {
+        ls->pos[k] = l->corner[k] + u * l->side_u[k] + v * l->side_v[k];
+        ls->normal[k] = l->normal[k];
+    }
+    return icg_light_towards(pos, l->normal, l->area, ls);
+}
+
+static inline float icg_light_piece_uv(int i, float j, int k) { return ((float)i + j) / (float)k; }
 
 /* The projected solid angle of the whole light seen from pos on a surface
  * of unit normal `normal`, ignoring occlusion (the light's irradiance per

@@ -164,7 +164,8 @@ static void a_lone_triangle_is_a_light_cornered_opposite_its_longest_edge(void *
             for (int j = 0; j < 16; j++) { /* 4 x 4 offsets in each piece */
                 icg_light_sample ls;
                 float ju = (j % 4 + 0.5f) / 4, jv = (j / 4 + 0.5f) / 4;
-                assert_true(icg_light_sample_piece(s, 0, above, 8, 8, iu, iv, ju, jv, &ls));
+                float u = icg_light_piece_uv(iu, ju, 8), v = icg_light_piece_uv(iv, jv, 8);
+                assert_true(icg_light_sample_at(s, 0, above, u, v, &ls));
                 assert_true(ls.pos[0] >= -1e-6f && ls.pos[1] >= -1e-6f && ls.pos[0] / 2 + ls.pos[1] <= 1 + 1e-6f);
                 for (int k = 0; k < 3; k++)
                     mean[k] += ls.pos[k] / 1024;
