@@ -160,6 +160,14 @@ makespan() {
     fi
     printf '%s' "$m"
 }
+# The makespan up to the last frame, the evaluation (BFM, plots, video) left
+# out: what Radiance's columns measure. A walk.sh run has no evaluation.
+frames_makespan() {
+    local m
+    m=$(get "$1" makespan_frames_full)
+    [[ -n $m ]] || m=$(makespan "$1")
+    printf '%s' "$m"
+}
 ratio() { # A B: A / B (an estimate's ~ dropped)
     awk -v a="${1#\~}" -v b="${2#\~}" 'BEGIN { if (b + 0 > 0) printf "%.2f", a / b; else print "-" }'
 }
@@ -174,8 +182,9 @@ if ((radiance)); then
     mv -f "$out/report.md.tmp.$$" "$out/report.md"
     t1=$(now)
     echo "compare.sh: done in $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }') s;" \
-        "makespans $ms_single s single, $ms_two s two-pass, $(makespan radiance_independent) s Radiance independent," \
-        "$(makespan radiance_shared) s Radiance shared; report: $out/report.md"
+        "makespans to the frames $(frames_makespan singlepass) s single, $(frames_makespan twopass) s two-pass," \
+        "$(makespan radiance_independent) s Radiance independent, $(makespan radiance_shared) s Radiance shared" \
+        "(two-pass $(ratio "$(makespan radiance_shared)" "$(frames_makespan twopass)")x faster); report: $out/report.md"
     exit 0
 fi
 

@@ -66,8 +66,14 @@ radiance_report() {
     row "" "icgrid single pass" "icgrid two passes" "Radiance independent" "Radiance shared"
     echo "|---|---:|---:|---:|---:|"
     local -a cells=()
+    for s in "${columns[@]}"; do cells+=("$(frames_makespan "$s")"); done
+    row "makespan to the frames (s)" "${cells[@]}"
+    cells=()
+    for s in "${columns[@]}"; do cells+=("$(ratio "$(frames_makespan radiance_shared)" "$(frames_makespan "$s")")"); done
+    row "speed-up over Radiance shared" "${cells[@]}"
+    cells=()
     for s in "${columns[@]}"; do cells+=("$(makespan "$s")"); done
-    row "makespan (s)" "${cells[@]}"
+    row "makespan with the evaluation (s)" "${cells[@]}"
     cells=()
     for s in "${columns[@]}"; do cells+=("$(get "$s" job_seconds)"); done
     row "sum of job times (s)" "${cells[@]}"
@@ -90,8 +96,10 @@ radiance_report() {
         row "relative RMSE, mean of ${#refs[@]}" "${cells[@]}"
     fi
     echo
-    echo "Makespan: the wall clock of the whole run (for icgrid every phase and the evaluation,"
-    echo "for Radiance oconv and every frame), from the last run of each that did every job;"
+    echo "Makespan to the frames: the wall clock from the start of the run to its last frame (for icgrid"
+    echo "every phase before the evaluation, for Radiance oconv and every frame), from the last run of each"
+    echo "that did every job; the speed-up is Radiance shared's over each column's. With the evaluation: for"
+    echo "icgrid also its BFM, plots and video (Radiance's columns make none: the same figure)."
     echo "~ marks a mode whose runs were all resumed, its makespan estimated as its job times over its job slots."
     echo "Job times: the sum of every job's own time. BFM and the flicker index:"
     echo "\`icgrid bfm\` over the frames${region[*]:+ (\`${region[*]}\`)}, the same tiles for all (docs/METRICS.md)."

@@ -26,9 +26,10 @@ typedef struct {
 /* The pruning criterion: whether record r is redundant given q, a kept
  * record of another shard at the same level, at that level's accuracy a.
  * True when r and q are identical, or when each lies well inside the other's
- * region: icg_record_error(q, P_r, N_r) < a/2 and icg_record_error(r, P_q,
- * N_q) < a/2. The second half keeps a small record near geometry that a big
- * record merely overlaps. */
+ * region: icg_record_distance(q, P_r) < a/4 and icg_record_distance(r, P_q)
+ * < a/4, their normals less than half a lookup's angle apart. The second
+ * distance keeps a small record near geometry that a big record merely
+ * overlaps. */
 bool icg_merge_redundant(const icg_record *r, const icg_record *q, float accuracy);
 
 /* Merges records in memory: records[i] comes from shard shard[i]. Sorts

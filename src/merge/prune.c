@@ -1,7 +1,7 @@
 /* prune.c: which merged records are redundant. A record r is pruned when an
  * earlier kept record q of another shard, at the same level, covers it
  * mutually (icg_merge_redundant). Mutual coverage implies |P_q - P_r| <
- * a/2 x R_r (R_r its longer radius), so one FLANN radius search around
+ * a/4 x R_r (R_r its longer radius), so one FLANN radius search around
  * each record, in a k-d tree of its level's positions, finds every
  * candidate; the criterion itself is then checked exactly. The searches
  * run on every core. */
@@ -31,12 +31,15 @@ bool icg_merge_redundant(const icg_record *r, const icg_record *q, float accurac
         return false;
     if (icg_merge_record_cmp(r, q) == 0) /* two copies of one estimate, at any accuracy */
         return true;
-    /* each inside the other's ellipse shrunk to half, their normals within
-     * half the angle a lookup allows: any point either would serve, the
-     * other serves nearly as well */
-    double half = 0.5 * accuracy;
+    /* each inside the other's ellipse shrunk to a quarter, their normals
+     * within half the angle a lookup allows: any point either would serve,
+     * the other serves nearly as well. A quarter, not a half: the kept
+     * record's region misses a crescent of the pruned one's as wide as
+     * their distance, where pass 2 then makes records again, on every frame
+     * that sees it (docs/CACHE.md, "Merging shards") */
+    double quarter = 0.25 * accuracy;
     return icg_normal_angle(r->normal, q->normal) < 0.5 * icg_record_max_angle(accuracy) &&
-           icg_record_distance(q, r->pos) < half && icg_record_distance(r, q->pos) < half;
+           icg_record_distance(q, r->pos) < quarter && icg_record_distance(r, q->pos) < quarter;
 }
 
 typedef struct {
@@ -116,10 +119,10 @@ static void *search_range(void *arg)
     struct FLANNParameters params = search_parameters();
     neighbours nb = {0, NULL, NULL};
     icg_status st = grow(&nb, &j->err);
-    const float half = 0.5f * j->accuracy;
+    const float quarter = 0.25f * j->accuracy;
     size_t since = 0; /* records since the last progress report */
     for (size_t i = j->begin; i < j->end && !st; i++) {
-        float reach = half * j->rec[i].radius[1];
+        float reach = quarter * j->rec[i].radius[1];
         /* never 0: identical positions must still be found */
         float radius2 = reach * reach * SEARCH_SLACK;
         if (!(radius2 >= FLT_MIN))

@@ -72,7 +72,7 @@ static const option_info options[] = {
     {"--max-primitives", NULL, 1, "N", "stop reading the scene past N primitives (generators' and octrees' counted; mesh triangles not); default 100000000", 0},
     {"--seed", NULL, 1, "S", "another set of random streams and light positions (default 0)", 0},
     {"-n", "--threads", 1, "N", "threads (default: every core). The image is the same for any N when no cache record is made: brute force (-aa 0 or -ab 0), or a frame whose every lookup a --cache-in cache answers (--stats: records_created 0). When records are made (an empty cache, -af, a pass-2 frame whose lookups miss) which ones, and so the image, depend on the threads' timing: the same run after run only with -n 1", 0},
-    {"-o", "--output", 1, "FILE", "output frame: .exr OpenEXR (half RGB, --aov layers), .hdr or .pic Radiance picture (RGBE); prepass: the pixels traced, the rest black", 0},
+    {"-o", "--output", 1, "FILE", "output frame: .exr OpenEXR (half RGB, --aov layers), .hdr or .pic Radiance picture (RGBE); prepass: the pixels traced, the rest black, direct light cut at -ds", 0},
     {"--stop-ratio", NULL, 1, "R", "stop when level-0 cache hits reach R x misses (default 10)", ONLY_PREPASS},
     {"--base-rays", NULL, 1, "N", "trace at least N primary rays before the stop rule applies (default 128)", ONLY_PREPASS},
     {"--preview", NULL, 1, "FILE.png", "the traced pixels (the rest dark blue), tone-mapped", ONLY_PREPASS},
@@ -607,6 +607,12 @@ static int run(int argc, char **argv, bool prepass)
         st = icg_error_set(&err, ICG_ERR_INPUT, "no shard file: give --cache-out SHARD.icc");
     if (!st && prepass && (a.ambient.accuracy == 0 || a.render.ambient_bounces == 0))
         st = icg_error_set(&err, ICG_ERR_INPUT, "pass 1 fills an irradiance cache: it needs -aa > 0 and -ab > 0");
+    /* pass 1 keeps the cache, not the picture (a preview): the light the
+     * camera sees directly is cut at -ds, not at the frames' finer
+     * --camera-ds, which took a tenth of a keyframe for nothing the cache
+     * holds (the records are the same) */
+    if (prepass)
+        a.render.camera_subdivision = a.render.source_subdivision;
     /* Every output is checked before the render (no folder, a writable
      * folder), so a typo costs seconds, not hours. */
     if (!st)

@@ -38,7 +38,7 @@ static int remove_dir(void **state)
 
 static const float LO[3] = {-1, -1, -1}, HI[3] = {9, 9, 9};
 
-/* -ab 2 -aa 0.2: a/2 is 0.1 at level 0 and 0.2 at level 1 */
+/* -ab 2 -aa 0.2: a/4 is 0.05 at level 0 and 0.1 at level 1 */
 static icg_ambient_options test_options(void)
 {
     icg_ambient_options o;
@@ -93,7 +93,7 @@ static size_t merge_n(icg_record *recs, const uint32_t *shards, size_t n)
 static void a_record_covered_by_another_shard_is_pruned(void **state)
 {
     (void)state;
-    /* 1 mm apart, radii 10 cm: errors 0.01 both ways, below a/2 = 0.1 */
+    /* 1 mm apart, radii 10 cm: errors 0.01 both ways, below a/4 = 0.05 */
     icg_record r[2] = {rec_at(1, 1, 0, 0.1f, 0), rec_at(1.001f, 1, 0, 0.1f, 0)};
     assert_true(icg_merge_redundant(&r[1], &r[0], 0.2f));
     assert_true(icg_merge_redundant(&r[0], &r[1], 0.2f));
@@ -152,21 +152,21 @@ static void identical_records_of_several_shards_leave_one(void **state)
     assert_true(icg_merge_redundant(&one, &one, 1e-6f));
 }
 
-static void the_limit_is_half_the_level_accuracy_both_ways_in_the_ellipses(void **state)
+static void the_limit_is_a_quarter_of_the_level_accuracy_both_ways_in_the_ellipses(void **state)
 {
     (void)state;
-    /* distance 0.15 R: above a/2 = 0.1 at level 0, below 0.2 at level 1 */
-    icg_record r0[2] = {rec_at(1, 1, 0, 0.1f, 0), rec_at(1.015f, 1, 0, 0.1f, 0)};
-    icg_record r1[2] = {rec_at(1, 1, 0, 0.1f, 1), rec_at(1.015f, 1, 0, 0.1f, 1)};
+    /* distance 0.075 R: above a/4 = 0.05 at level 0, below 0.1 at level 1 */
+    icg_record r0[2] = {rec_at(1, 1, 0, 0.1f, 0), rec_at(1.0075f, 1, 0, 0.1f, 0)};
+    icg_record r1[2] = {rec_at(1, 1, 0, 0.1f, 1), rec_at(1.0075f, 1, 0, 0.1f, 1)};
     uint32_t sh[2] = {0, 1};
     assert_int_equal(merge_n(r0, sh, 2), 2);
     assert_int_equal(merge_n(r1, sh, 2), 1);
-    /* ellipses 0.1 by 0.2, the longer along y: 0.015 apart along y is 0.075
-     * of it (one goes), along x 0.15 (both stay) */
-    icg_record e[2] = {rec_at(1, 1, 0, 0.1f, 0), rec_at(1, 1.015f, 0, 0.1f, 0)};
+    /* ellipses 0.1 by 0.2, the longer along y: 0.0075 apart along y is
+     * 0.0375 of it (one goes), along x 0.075 (both stay) */
+    icg_record e[2] = {rec_at(1, 1, 0, 0.1f, 0), rec_at(1, 1.0075f, 0, 0.1f, 0)};
     e[0].radius[1] = e[1].radius[1] = 0.2f;
     assert_int_equal(merge_n(e, sh, 2), 1);
-    icg_record f[2] = {rec_at(1, 1, 0, 0.1f, 0), rec_at(1.015f, 1, 0, 0.1f, 0)};
+    icg_record f[2] = {rec_at(1, 1, 0, 0.1f, 0), rec_at(1.0075f, 1, 0, 0.1f, 0)};
     f[0].radius[1] = f[1].radius[1] = 0.2f;
     assert_int_equal(merge_n(f, sh, 2), 2);
     /* the normals count too: same place, 30 degrees apart is beyond half
@@ -547,7 +547,7 @@ int main(void)
         cmocka_unit_test(records_of_different_levels_are_never_pruned),
         cmocka_unit_test(a_small_record_near_a_big_one_is_kept),
         cmocka_unit_test(identical_records_of_several_shards_leave_one),
-        cmocka_unit_test(the_limit_is_half_the_level_accuracy_both_ways_in_the_ellipses),
+        cmocka_unit_test(the_limit_is_a_quarter_of_the_level_accuracy_both_ways_in_the_ellipses),
         cmocka_unit_test(the_threaded_searches_decide_as_the_sequential_rule),
         cmocka_unit_test(only_a_kept_record_prunes),
         cmocka_unit_test(a_dense_cluster_is_searched_whole),

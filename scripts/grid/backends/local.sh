@@ -33,9 +33,32 @@ backend_cancel() {
 }
 
 
-# run_jobs PHASE LABEL: runs job_cmds[] (shell command lines; job_names[] and
-# job_logs[] beside them) on $jobs slots with GNU parallel, stopping at the
-# first failure; prints the phase's progress line.  Sets phase_seconds.
+# run_one PHASE LABEL DONE: backend_run for one job, run by bash here.
+run_one() {
+    local phase=$1 label=$2 done_before=$3 t0 status=0
+    t0=$(now)
+    printf "%s: 1 job to run (%d already done) ..." "$label" "$done_before"
+    bash -c "${job_cmds[0]}" || status=$?
+    phase_seconds=$(elapsed "$t0" "$(now)")
+    if ((status != 0)); then
+        echo " failed"
+        local why="exit status $status"
+        ((status > 128)) && why="signal $((status - 128))"
+        echo "pipeline: $label job ${job_names[0]} failed ($why); its log: ${job_logs[0]}" >&2
+        if [[ -s ${job_logs[0]} ]]; then
+            tail -n 5 "${job_logs[0]}" | sed 's/^/    | /' >&2
+        fi
+        echo "pipeline: stopped; run the same command again to redo only what is missing" >&2
+        exit 1
+    fi
+    echo " ${phase_seconds} s"
+}
+
+# backend_run PHASE LABEL DONE: runs job_cmds[] (shell command lines;
+# job_names[] and job_logs[] beside them) on $jobs slots with GNU parallel,
+# stopping at the first failure; a phase of one job (the merge, or what a
+# resumed run has left) runs it straight: GNU parallel's own start, 60 ms of
+# Perl, would be most of a small merge.  Prints the phase's progress line; sets phase_seconds.
 job_names=()
 job_cmds=()
 job_logs=()
@@ -50,6 +73,10 @@ backend_run() {
     fi
     printf '%s\n' "${job_cmds[@]}" >"$out/logs/$phase.jobs"
     rm -f "$joblog"
+    if ((n == 1)); then
+        run_one "$phase" "$label" "$done_before"
+        return
+    fi
     local bar=()
     if [[ -t 1 && -t 2 ]]; then
         bar=(--bar)

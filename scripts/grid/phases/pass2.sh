@@ -32,11 +32,16 @@ phase_pass2() {
         qadd "$log"
         cmd+=" 2>&1"
         if [[ $mode == twopass ]]; then
-            # The stamp: which merged cache the frame was rendered from, as
-            # the job finds it (a Slurm run's merge may come after this line)
-            cmd+=" && sha256sum"
-            qadd "$merged"
-            cmd+=" | cut -d' ' -f1 >"
+            # The stamp: which merged cache the frame was rendered from: the
+            # merge's checksum once it is done (a local run), else as the job
+            # finds it (a Slurm run's merge may come after this line)
+            if [[ -n $merged_sum ]]; then
+                cmd+=" && echo $merged_sum >"
+            else
+                cmd+=" && sha256sum"
+                qadd "$merged"
+                cmd+=" | cut -d' ' -f1 >"
+            fi
             qadd "$stamp.tmp.0"
             cmd+=" && mv -f"
             qadd "$stamp.tmp.0" "$stamp"

@@ -40,10 +40,13 @@ phase_report() {
         else
             phases="frames ${wall[pass2]} s"
         fi
-        printf 'makespan=%s\nphases=%s, evaluate %s s\nwhen=%s\n' "$run_seconds" "$phases" "${wall[evaluate]}" \
-            "$(date '+%Y-%m-%d %H:%M:%S')" >"$out/stats/timing.txt"
+        # frames: up to the last frame, without the evaluation (the BFM, its plots, the video)
+        printf 'makespan=%s\nframes=%s\nphases=%s, evaluate %s s\nwhen=%s\n' "$run_seconds" \
+            "$(awk -v a="$run_seconds" -v b="${wall[evaluate]:-0}" 'BEGIN { printf "%.1f", a - b }')" "$phases" \
+            "${wall[evaluate]}" "$(date '+%Y-%m-%d %H:%M:%S')" >"$out/stats/timing.txt"
     fi
     full_makespan=$(sed -n 's/^makespan=//p' "$out/stats/timing.txt" 2>/dev/null || true)
+    full_frames=$(sed -n 's/^frames=//p' "$out/stats/timing.txt" 2>/dev/null || true)
     full_phases=$(sed -n 's/^phases=//p' "$out/stats/timing.txt" 2>/dev/null || true)
     full_when=$(sed -n 's/^when=//p' "$out/stats/timing.txt" 2>/dev/null || true)
 
@@ -68,6 +71,7 @@ phase_report() {
         echo "frames=$nframes"
         echo "makespan=$run_seconds"
         echo "makespan_full=${full_makespan}"
+        echo "makespan_frames_full=${full_frames}"
         echo "jobs_run=$jobs_run"
         echo "jobs_total=$jobs_total"
         echo "job_seconds=$total_work"
@@ -115,7 +119,8 @@ phase_report() {
         echo "## Time"
         echo
         if ((jobs_run == jobs_total)); then
-            echo "Makespan: **$run_seconds s** (wall clock of the whole run, every job run)."
+            echo "Makespan: **$run_seconds s** (wall clock of the whole run, every job run);"
+            echo "$full_frames s to the last frame, before the evaluation."
         else
             echo "This run: $run_seconds s, $jobs_run of $jobs_total jobs run (the others were done and valid)."
             if [[ -n $full_makespan ]]; then
