@@ -101,7 +101,8 @@ report=$out/report.md
 grep -qE '^\| +\| icgrid single pass \| icgrid two passes \| Radiance independent \| Radiance shared \|$' "$report" ||
     bad "report.md: no table of the four columns"
 num='[0-9][0-9.eE+-]*'
-for label in 'makespan \(s\)' 'sum of job times \(s\)' 'BFM mean' 'BFM p95' 'flicker index mean' 'flicker index p95' \
+for label in 'makespan to the frames \(s\)' 'speed-up over Radiance shared' 'makespan with the evaluation \(s\)' \
+    'sum of job times \(s\)' 'BFM mean' 'BFM p95' 'flicker index mean' 'flicker index p95' \
     'relative RMSE, frame 0' 'relative RMSE, frame 1' 'relative RMSE, frame 3'; do
     grep -qE "^\| $label \|( $num \|){4}$" "$report" || bad "report.md: the row '$label' lacks four numbers"
 done
