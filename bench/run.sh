@@ -25,6 +25,9 @@ echo
 echo "== bench/equal_error: icgrid against rpict at equal error, one core each =="
 ICGRID=${ICGRID:-$PWD/bin/icgrid} TOOLS=${TOOLS:-$PWD/$BUILD/tools} BUILD=$BUILD bench/equal_error.sh
 echo
+echo "== bench/pipeline_radiance: the two-pass pipeline against Radiance's shared-ambient mode, doorway walk =="
+ICGRID=${ICGRID:-$PWD/bin/icgrid} bench/pipeline_radiance.sh
+echo
 echo "== bench/breakdown: where a pass-2 frame's time goes (perf) =="
 ICGRID=${ICGRID:-$PWD/bin/icgrid} bench/breakdown.sh
 echo

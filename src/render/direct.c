@@ -16,7 +16,10 @@
  *    tested first; when they all agree (all blocked, or all equally
  *    visible), and at camera quality so do the light's corners, the light is
  *    taken as that, which is what makes fine cuts affordable: only penumbrae
- *    pay for every piece.
+ *    pay for every piece. A planar lamp seen straight (no pattern, cone
+ *    or radius) takes a short way through each piece's geometry, and the
+ *    camera-quality positions on a light are kept per cut and pattern,
+ *    the same for every pixel (piece_geometry, piece_position).
  * 4. At camera quality the diffuse part is the closed form times the visible
  *    fraction of the pieces (weighted by their shares), so a wholly visible
  *    light is exact; elsewhere, and for the glossy part, the pieces' sum. */
@@ -79,8 +82,8 @@ typedef struct {
  * are the same for every point (only the cut changes, with the distance),
  * so neighbouring pixels reuse them rather than hash them again. */
 typedef struct {
-    uint64_t pattern;     /* the source's pattern hash (its light, cut and pattern); 0: unused */
-    int slot, ku, kv;
+    uint64_t pattern;     /* the source's pattern hash (its light, cut and pattern) */
+    int slot, ku, kv;     /* ku 0: unused */
     float dj;
     float u[MAX_PIECES], v[MAX_PIECES];
     bool known[MAX_PIECES];
