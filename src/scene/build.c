@@ -1,6 +1,9 @@
 /* build.c: the Embree BVH over triangles and quadrics (after the light table), and
  * ray queries that turn Embree hits into icg_hit records. */
 #include <math.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -66,6 +69,13 @@ icg_status icg_scene_build(icg_scene *s, icg_error *err)
     icg_status pst = icg_scene_compile_patterns(s, err);
     if (pst)
         return pst;
+#ifdef __GLIBC__
+    /* The loaders (assimp above all) have freed their working memory, but
+     * glibc keeps it in the heap: give it back before Embree builds the BVH
+     * (the temple's 10^6 triangles: 110 -> 52 MiB resident here, a peak of
+     * 182 MiB instead of 223). */
+    malloc_trim(0);
+#endif
     for (int k = 0; k < 3; k++) {
         s->lo[k] = INFINITY;
         s->hi[k] = -INFINITY;

@@ -51,6 +51,9 @@ static icg_status add_mesh(mesh_ctx *c, const struct aiMesh *mesh, const struct 
     float det = m->a1 * (m->b2 * m->c3 - m->b3 * m->c2) - m->a2 * (m->b1 * m->c3 - m->b3 * m->c1) +
                 m->a3 * (m->b1 * m->c2 - m->b2 * m->c1);
     bool flip = ((det < 0) != c->xf->mirrored) != c->xf->inverted;
+    icg_status rst = icg_scene_reserve(s, mesh->mNumVertices, mesh->mNumFaces, err);
+    if (rst)
+        return rst;
     for (unsigned i = 0; i < mesh->mNumVertices; i++) {
         float local[3], world[3], nl[3], nw[3];
         ai_point(m, &mesh->mVertices[i], local, 1.0f);
@@ -136,6 +139,24 @@ static icg_status own_materials(mesh_ctx *c, const struct aiScene *sc, const cha
     return ICG_OK;
 }
 
+/* Whether a mesh came as a soup: a vertex of its own for every face corner,
+ * as assimp's OBJ and STL readers give them. Only then is joining identical
+ * vertices worth it (6x fewer vertices); on a mesh already indexed (PLY,
+ * glTF) assimp's join finds nothing to join and held 385 MiB and 0.8 s for
+ * the temple's 10^6-triangle columns, against 66 MiB and 0.2 s to read them. */
+static bool soup(const struct aiScene *sc)
+{
+    for (unsigned i = 0; i < sc->mNumMeshes; i++) {
+        const struct aiMesh *m = sc->mMeshes[i];
+        size_t corners = 0;
+        for (unsigned f = 0; f < m->mNumFaces; f++)
+            corners += m->mFaces[f].mNumIndices;
+        if (m->mNumVertices > 3 && m->mNumVertices >= corners)
+            return true;
+    }
+    return false;
+}
+
 icg_status icg_mesh_load(icg_scene *s, const char *path, const icg_xform *xf, int material,
                          icg_error *err)
 {
@@ -147,8 +168,10 @@ icg_status icg_mesh_load(icg_scene *s, const char *path, const icg_xform *xf, in
     if (st)
         return st;
     free(text);
-    const struct aiScene *sc = aiImportFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                                      aiProcess_SortByPType | aiProcess_FindInvalidData);
+    const struct aiScene *sc =
+        aiImportFile(path, aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_FindInvalidData);
+    if (sc && sc->mRootNode && soup(sc))
+        sc = aiApplyPostProcessing(sc, aiProcess_JoinIdenticalVertices);
     if (!sc || !sc->mRootNode)
         return icg_error_set(err, ICG_ERR_INPUT, "%s: assimp cannot read this mesh: %s", path, aiGetErrorString());
     mesh_ctx c = {.scene = s, .xf = xf};

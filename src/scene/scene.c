@@ -24,6 +24,45 @@ static icg_status grow(void **array, size_t *cap, size_t need, size_t size, icg_
     return ICG_OK;
 }
 
+/* Room for exactly `need` elements (a mesh's size is known before it is
+ * added: doubling would leave up to half of the largest arrays unused). */
+static icg_status reserve(void **array, size_t cap, size_t need, size_t size, icg_error *err)
+{
+    if (need <= cap)
+        return ICG_OK;
+    void *p = realloc(*array, need * size);
+    if (!p)
+        return icg_error_set(err, ICG_ERR_NOMEM, "out of memory reserving the scene %zu elements", need);
+    *array = p;
+    return ICG_OK;
+}
+
+icg_status icg_scene_reserve(icg_scene *s, size_t vertices, size_t triangles, icg_error *err)
+{
+    size_t nv = s->vertex_count + vertices, nt = s->triangle_count + triangles;
+    icg_status st = reserve((void **)&s->vertices, s->vertex_cap, nv, 3 * sizeof(float), err);
+    if (!st)
+        st = reserve((void **)&s->vertex_normals, s->vertex_cap, nv, 3 * sizeof(float), err);
+    if (!st)
+        st = reserve((void **)&s->vertex_uv, s->vertex_cap, nv, 2 * sizeof(float), err);
+    if (st)
+        return st;
+    if (nv > s->vertex_cap)
+        s->vertex_cap = nv;
+    st = reserve((void **)&s->triangles, s->triangle_cap, nt, 3 * sizeof(uint32_t), err);
+    if (!st)
+        st = reserve((void **)&s->triangle_material, s->triangle_cap, nt, sizeof(int), err);
+    if (!st)
+        st = reserve((void **)&s->triangle_smooth, s->triangle_cap, nt, sizeof(bool), err);
+    if (!st)
+        st = reserve((void **)&s->triangle_light, s->triangle_cap, nt, sizeof(int), err);
+    if (st)
+        return st;
+    if (nt > s->triangle_cap)
+        s->triangle_cap = nt;
+    return ICG_OK;
+}
+
 static icg_status add_name(icg_scene *s, const char *name, bool is_pattern, int index, icg_error *err)
 {
     size_t cap = (size_t)s->modifier_cap;

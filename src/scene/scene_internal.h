@@ -133,6 +133,8 @@ bool icg_pattern_type_known(const char *type);
 /* Compiles every pattern once the scene is read (patterns.c), and frees that. */
 icg_status icg_scene_compile_patterns(icg_scene *s, icg_error *err);
 void icg_scene_free_patterns(icg_scene *s);
+/* Room for that many more vertices and triangles, exactly. */
+icg_status icg_scene_reserve(icg_scene *s, size_t vertices, size_t triangles, icg_error *err);
 icg_status icg_scene_add_vertex(icg_scene *s, const float p[3], const float *normal,
                                 uint32_t *index, icg_error *err);
 icg_status icg_scene_add_triangle(icg_scene *s, uint32_t a, uint32_t b, uint32_t c,

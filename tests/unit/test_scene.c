@@ -256,6 +256,7 @@ static void meshes_load_through_the_mesh_primitive_and_from_the_command_line(voi
              "clay mesh pot 5 %s/scenes/models/teapot.obj -s 2 -rx 90 0 0\n", cwd);
     icg_scene *s = load_ok(text);
     assert_int_equal(s->triangle_count, 6320);
+    assert_int_equal(s->vertex_count, 3241); /* OBJ comes as a soup: its corners joined */
     for (size_t t = 0; t < s->triangle_count; t++)
         assert_int_equal(s->triangle_material[t], 0);
     icg_scene_free(s);
@@ -270,6 +271,29 @@ static void meshes_load_through_the_mesh_primitive_and_from_the_command_line(voi
     const icg_material *m = icg_scene_materials(s, &count);
     assert_true(count >= 1 && m[s->triangle_material[0]].type == ICG_MAT_PLASTIC);
     icg_scene_free(s);
+}
+
+/* An indexed mesh (PLY) loads with its vertices as given: a square of 4 vertices
+ * and 2 triangles (joining identical vertices is left to soups). */
+static void indexed_meshes_keep_their_vertices(void **state)
+{
+    (void)state;
+    char ply[] = "/tmp/icg_test_meshXXXXXX.ply";
+    int fd = mkstemps(ply, 4);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    fputs("ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+          "element face 2\nproperty list uchar int vertex_indices\nend_header\n"
+          "0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n",
+          f);
+    fclose(f);
+    char text[256];
+    snprintf(text, sizeof text, "void plastic clay 0 0 5 .6 .5 .4 0 0\nclay mesh square 1 %s\n0\n0\n", ply);
+    icg_scene *s = load_ok(text);
+    assert_int_equal(s->triangle_count, 2);
+    assert_int_equal(s->vertex_count, 4);
+    icg_scene_free(s);
+    unlink(ply);
 }
 
 static void expect_error(const char *text, const char *message)
@@ -313,6 +337,7 @@ int main(void)
         cmocka_unit_test(closed_form_irradiance_matches_the_form_factor_and_clips_at_the_horizon),
         cmocka_unit_test(several_files_share_one_name_space),
         cmocka_unit_test(meshes_load_through_the_mesh_primitive_and_from_the_command_line),
+        cmocka_unit_test(indexed_meshes_keep_their_vertices),
         cmocka_unit_test(bad_input_is_reported_with_file_and_line),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
