@@ -18,6 +18,12 @@ vg=(valgrind -q --leak-check=full --show-leak-kinds=definite,indirect --errors-f
     --error-exitcode=99)
 "${vg[@]}" "$ICGRID" render -vf scenes/cornell/default.vf -x 12 -y 12 -ab 1 --spp 2 -q --aov depth,normal,albedo \
     -o "$out/a.exr" --png "$out/a.png" --stats "$out/a.json" scenes/cornell/cornell.rad
+# meshes by both of assimp's ways: a soup (OBJ, its corners joined) and an indexed PLY
+printf 'ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n-9 -9 -1\n9 -9 -1\n9 9 -1\n-9 9 -1\n3 0 1 2\n3 0 2 3\n' \
+    >"$out/floor.ply"
+printf 'void plastic clay 0 0 5 .6 .5 .4 0 0\nclay mesh pot 5 %s -s 0.5 -rx 90 0 0\nclay mesh floor 1 %s\n0\n0\n' \
+    "$PWD/scenes/models/teapot.obj" "$out/floor.ply" >"$out/meshes.rad"
+"${vg[@]}" "$ICGRID" render -vp 0 -6 2 -vd 0 1 -0.3 -x 8 -y 8 -ab 1 -ad 16 -as 0 -q -o "$out/m.exr" "$out/meshes.rad"
 for bad in tests/bad/undefined_modifier.rad tests/bad/garbage.obj; do
     set +e
     "${vg[@]}" "$ICGRID" render -x 8 -y 8 -q -o "$out/b.exr" "$bad" 2>"$out/err"
