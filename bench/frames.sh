@@ -14,9 +14,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 : "${BUILD:=build}"
 icgrid=${ICGRID:-$PWD/bin/icgrid}
-out=${1:-$(mktemp -d)}
-mkdir -p "$out"
-out=$(cd "$out" && pwd) # the scenes' folders are entered for oconv
+# shellcheck source=bench/lib.sh
+. bench/lib.sh
+out=$(bench_out "${1:-$(mktemp -d)}") # absolute: the scenes' folders are entered for oconv
 width=${FRAMES_SIZE:-160}
 height=$((width * 3 / 4))
 baseline_ref=${FRAMES_BASELINE:-0d466bc}
@@ -37,15 +37,12 @@ baseline_icgrid() {
     printf '%s' "$dir/bin/icgrid"
 }
 
-# render_seconds JSON: the "render" time of a --stats file
-render_seconds() { sed -n 's/.*"render": \([0-9.]*\).*/\1/p' "$1" | head -n 1; }
-
 # wall SECONDS of a command, its output discarded
 wall() {
     local t0 t1
-    t0=${EPOCHREALTIME/,/.}
+    t0=$(bench_now)
     "$@" >/dev/null 2>&1
-    t1=${EPOCHREALTIME/,/.}
+    t1=$(bench_now)
     awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }'
 }
 
