@@ -11,7 +11,12 @@ PKGS     = cglm libpng
 # its include path is taken, not Debian's prebuilt -lstb.
 HEADER_PKGS = stb
 DEP_CFLAGS := $(shell pkg-config --cflags $(PKGS) $(HEADER_PKGS) 2>/dev/null) -I/usr/include/OpenEXR -I/usr/include/Imath
-DEP_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lembree3 -lOpenEXRCore-3_1 -lImath-3_1 -lassimp -lflann -lz -lm
+# assimp and FLANN are opened when first needed, not linked (src/base/dynlib.h),
+# by the sonames of the libraries installed here (the unversioned name, which
+# their -dev packages install, if none is found)
+soname = $(or $(shell objdump -p "$$($(CC) -print-file-name=lib$(1).so)" 2>/dev/null | awk '/SONAME/ {print $$2}'),lib$(1).so)
+DEP_CFLAGS += -DICG_ASSIMP_SONAME='"$(call soname,assimp)"' -DICG_FLANN_SONAME='"$(call soname,flann)"'
+DEP_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null) -lembree3 -lOpenEXRCore-3_1 -lImath-3_1 -lz -lm -ldl
 CFLAGS   = $(CFLAGS_BASE) $(OPT) $(SAN) $(DEP_CFLAGS) -Isrc -MMD -MP
 LDFLAGS  = $(SAN) -pthread
 VERSION  = 0.1.0

@@ -16,7 +16,33 @@
 
 #include <flann/flann.h>
 
+#include "base/dynlib.h"
 #include "merge_internal.h"
+
+/* FLANN, opened when the first merge needs it (base/dynlib.h) */
+static struct {
+    __typeof__(flann_build_index_float) *build_index;
+    __typeof__(flann_radius_search_float) *radius_search;
+    __typeof__(flann_free_index_float) *free_index;
+    __typeof__(flann_log_verbosity) *log_verbosity;
+    const struct FLANNParameters *defaults;
+} flann;
+static pthread_once_t flann_once = PTHREAD_ONCE_INIT;
+static icg_error flann_err;
+
+static void open_flann(void)
+{
+    static const char *const names[] = {"flann_build_index_float", "flann_radius_search_float",
+                                        "flann_free_index_float", "flann_log_verbosity", "DEFAULT_FLANN_PARAMETERS"};
+    void *f[5];
+    if (icg_dynlib_open(ICG_FLANN_SONAME, "merging caches", names, f, 5, &flann_err))
+        return;
+    flann.build_index = (__typeof__(flann.build_index))f[0];
+    flann.radius_search = (__typeof__(flann.radius_search))f[1];
+    flann.free_index = (__typeof__(flann.free_index))f[2];
+    flann.log_verbosity = (__typeof__(flann.log_verbosity))f[3];
+    flann.defaults = f[4];
+}
 
 /* FLANN's squared distances are computed in float: search a little wider
  * and let the exact criterion decide */
@@ -67,7 +93,7 @@ static icg_status grow(neighbours *nb, icg_error *err)
 
 static struct FLANNParameters search_parameters(void)
 {
-    struct FLANNParameters p = DEFAULT_FLANN_PARAMETERS;
+    struct FLANNParameters p = *flann.defaults;
     p.algorithm = FLANN_INDEX_KDTREE_SINGLE; /* one exact k-d tree: the search misses nothing */
     p.leaf_max_size = 10;
     p.checks = FLANN_CHECKS_UNLIMITED;
@@ -129,7 +155,7 @@ static void *search_range(void *arg)
             radius2 = FLT_MIN;
         int m;
         for (;;) {
-            m = flann_radius_search_float(j->index, (float *)&j->pos[3 * i], nb.found, nb.dist, nb.capacity,
+            m = flann.radius_search(j->index, (float *)&j->pos[3 * i], nb.found, nb.dist, nb.capacity,
                                           radius2, &params);
             if (m < 0) {
                 st = icg_error_set(&j->err, ICG_ERR_LIB, "FLANN radius search failed at record %zu of level %u", i,
@@ -190,6 +216,11 @@ static icg_status prune_level(const icg_record *rec, const uint32_t *shard, size
 {
     if (n > INT_MAX)
         return icg_error_set(err, ICG_ERR_NOMEM, "%zu records at one level, more than a FLANN index takes", n);
+    pthread_once(&flann_once, open_flann);
+    if (flann_err.status) {
+        *err = flann_err;
+        return flann_err.status;
+    }
     float *pos = malloc(3 * n * sizeof *pos);
     uint32_t *covers = malloc(n * sizeof *covers);
     if (!pos || !covers) {
@@ -203,9 +234,9 @@ static icg_status prune_level(const icg_record *rec, const uint32_t *shard, size
     /* FLANN's C API sets its global log level from the parameters in every
      * call: set here, once, before the threads start, every search then
      * writes the value it already has */
-    flann_log_verbosity(FLANN_LOG_NONE);
+    flann.log_verbosity(FLANN_LOG_NONE);
     float speedup = 0;
-    flann_index_t index = flann_build_index_float(pos, (int)n, 3, &speedup, &params);
+    flann_index_t index = flann.build_index(pos, (int)n, 3, &speedup, &params);
     if (!index) {
         free(pos);
         free(covers);
@@ -247,7 +278,7 @@ static icg_status prune_level(const icg_record *rec, const uint32_t *shard, size
     }
     for (int t = 0; t < threads; t++)
         free(jobs[t].cover);
-    flann_free_index_float(index, &params);
+    flann.free_index(index, &params);
     free(pos);
     free(covers);
     return st;

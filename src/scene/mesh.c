@@ -2,6 +2,7 @@
  * the node hierarchy's transforms and then by the scene's xform. */
 #include <errno.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
@@ -12,7 +13,35 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include "base/dynlib.h"
 #include "scene_internal.h"
+
+/* assimp, opened when the first mesh file is read (base/dynlib.h) */
+static struct {
+    __typeof__(aiImportFile) *import_file;
+    __typeof__(aiApplyPostProcessing) *apply_post_processing;
+    __typeof__(aiReleaseImport) *release_import;
+    __typeof__(aiGetErrorString) *get_error_string;
+    __typeof__(aiGetMaterialColor) *get_material_color;
+    __typeof__(aiGetMaterialString) *get_material_string;
+} ai;
+static pthread_once_t ai_once = PTHREAD_ONCE_INIT;
+static icg_error ai_err;
+
+static void open_assimp(void)
+{
+    static const char *const names[] = {"aiImportFile",       "aiApplyPostProcessing", "aiReleaseImport",
+                                        "aiGetErrorString",   "aiGetMaterialColor",    "aiGetMaterialString"};
+    void *f[6];
+    if (icg_dynlib_open(ICG_ASSIMP_SONAME, "reading meshes (.obj, .ply, .gltf, ...)", names, f, 6, &ai_err))
+        return;
+    ai.import_file = (__typeof__(ai.import_file))f[0];
+    ai.apply_post_processing = (__typeof__(ai.apply_post_processing))f[1];
+    ai.release_import = (__typeof__(ai.release_import))f[2];
+    ai.get_error_string = (__typeof__(ai.get_error_string))f[3];
+    ai.get_material_color = (__typeof__(ai.get_material_color))f[4];
+    ai.get_material_string = (__typeof__(ai.get_material_string))f[5];
+}
 
 typedef struct {
     icg_scene *scene;
@@ -122,13 +151,13 @@ static icg_status own_materials(mesh_ctx *c, const struct aiScene *sc, const cha
         m.type = ICG_MAT_PLASTIC;
         m.color[0] = m.color[1] = m.color[2] = 0.5f;
         struct aiColor4D col;
-        if (aiGetMaterialColor(sc->mMaterials[i], AI_MATKEY_COLOR_DIFFUSE, &col) == aiReturn_SUCCESS) {
+        if (ai.get_material_color(sc->mMaterials[i], AI_MATKEY_COLOR_DIFFUSE, &col) == aiReturn_SUCCESS) {
             m.color[0] = fminf(fmaxf(col.r, 0.0f), 1.0f);
             m.color[1] = fminf(fmaxf(col.g, 0.0f), 1.0f);
             m.color[2] = fminf(fmaxf(col.b, 0.0f), 1.0f);
         }
         struct aiString name;
-        if (aiGetMaterialString(sc->mMaterials[i], AI_MATKEY_NAME, &name) != aiReturn_SUCCESS)
+        if (ai.get_material_string(sc->mMaterials[i], AI_MATKEY_NAME, &name) != aiReturn_SUCCESS)
             snprintf(name.data, sizeof name.data, "%u", i);
         snprintf(m.name, sizeof m.name, "%.31s:%.30s", base, name.data);
         icg_status st = icg_scene_add_material(c->scene, &m, err);
@@ -168,16 +197,19 @@ icg_status icg_mesh_load(icg_scene *s, const char *path, const icg_xform *xf, in
     if (st)
         return st;
     free(text);
+    pthread_once(&ai_once, open_assimp);
+    if (ai_err.status)
+        return icg_error_set(err, ai_err.status, "%s: %s", path, ai_err.message);
     const struct aiScene *sc =
-        aiImportFile(path, aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_FindInvalidData);
+        ai.import_file(path, aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_FindInvalidData);
     if (sc && sc->mRootNode && soup(sc))
-        sc = aiApplyPostProcessing(sc, aiProcess_JoinIdenticalVertices);
+        sc = ai.apply_post_processing(sc, aiProcess_JoinIdenticalVertices);
     if (!sc || !sc->mRootNode)
-        return icg_error_set(err, ICG_ERR_INPUT, "%s: assimp cannot read this mesh: %s", path, aiGetErrorString());
+        return icg_error_set(err, ICG_ERR_INPUT, "%s: assimp cannot read this mesh: %s", path, ai.get_error_string());
     mesh_ctx c = {.scene = s, .xf = xf};
     c.mesh_material = calloc(sc->mNumMaterials + 1, sizeof(int));
     if (!c.mesh_material) {
-        aiReleaseImport(sc);
+        ai.release_import(sc);
         return icg_error_set(err, ICG_ERR_NOMEM, "out of memory");
     }
     if (material >= 0)
@@ -194,6 +226,6 @@ icg_status icg_mesh_load(icg_scene *s, const char *path, const icg_xform *xf, in
     else if (st)
         icg_error_prefix(err, "%s: ", path);
     free(c.mesh_material);
-    aiReleaseImport(sc);
+    ai.release_import(sc);
     return st;
 }
