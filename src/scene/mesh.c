@@ -204,8 +204,12 @@ icg_status icg_mesh_load(icg_scene *s, const char *path, const icg_xform *xf, in
         ai.import_file(path, aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_FindInvalidData);
     if (sc && sc->mRootNode && soup(sc))
         sc = ai.apply_post_processing(sc, aiProcess_JoinIdenticalVertices);
-    if (!sc || !sc->mRootNode)
-        return icg_error_set(err, ICG_ERR_INPUT, "%s: assimp cannot read this mesh: %s", path, ai.get_error_string());
+    if (!sc || !sc->mRootNode) {
+        st = icg_error_set(err, ICG_ERR_INPUT, "%s: assimp cannot read this mesh: %s", path, ai.get_error_string());
+        if (sc)
+            ai.release_import(sc);
+        return st;
+    }
     mesh_ctx c = {.scene = s, .xf = xf};
     c.mesh_material = calloc(sc->mNumMaterials + 1, sizeof(int));
     if (!c.mesh_material) {
