@@ -4,8 +4,8 @@
  * whose start-up relocations cost every icgrid process about 3.4 and 4.5 ms
  * on the development machine, about an eighth of a small pass-2 frame's
  * job, though most jobs use neither. They are opened with dlopen by the
- * one module that needs each (src/scene/assimp_api.c, src/merge/flann_api.c),
- * by the soname the build found (Makefile: ICG_ASSIMP_SONAME,
+ * one file that needs each (src/scene/mesh.c, src/merge/prune.c), by the
+ * soname the build found (Makefile: ICG_ASSIMP_SONAME,
  * ICG_FLANN_SONAME). */
 #ifndef ICG_DYNLIB_H
 #define ICG_DYNLIB_H
